@@ -1,0 +1,34 @@
+# Set-up is part of every target: each creates .venv if it is missing and
+# installs the project into it (editable), with the extras it needs.
+PYTHON ?= python3
+VENV   := .venv
+PY     := $(VENV)/bin/python
+STAMP  := $(VENV)/.installed
+
+.PHONY: tables test lint bench clean-venv
+
+$(STAMP): pyproject.toml
+	test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install --quiet --upgrade pip
+	$(PY) -m pip install --quiet -e ".[dev,dask,plot]"
+	touch $(STAMP)
+
+## tables: rebuild the shipped tables in tables/ and check them against tables/MANIFEST.json
+tables: $(STAMP)
+	$(VENV)/bin/houbolt-tables build-shipped
+
+## test: run the test suite
+test: $(STAMP)
+	$(PY) -m pytest
+
+## lint: ruff, lint and format check
+lint: $(STAMP)
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/ruff format --check .
+
+## bench: speed and size benchmarks, written to bench/results.json
+bench: $(STAMP)
+	$(PY) bench/run.py
+
+clean-venv:
+	rm -rf $(VENV)

@@ -1,0 +1,1 @@
+"""houbolt-tables runtime."""

@@ -1,0 +1,58 @@
+"""Argument checks shared by the direct kernel and the table lookup.
+
+Each raises ``ValueError`` naming the offending argument, so that bad input
+never turns into a wrong number.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+
+def real_array(name: str, value: ArrayLike) -> NDArray[np.float64]:
+    """``value`` as a float array; NaN, infinity and non-real input rejected."""
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "biuf":
+        raise ValueError(f"{name} must be real numbers, got dtype {arr.dtype}")
+    arr = arr.astype(float)
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite (got NaN or infinity)")
+    return arr
+
+
+def offsets(x: ArrayLike) -> NDArray[np.float64]:
+    """Chordwise offsets X, nonzero."""
+    x = real_array("x", x)
+    if np.any(x == 0):
+        raise ValueError("x must be nonzero: the kernel is singular at the load (x = 0)")
+    return x
+
+
+def strips(n: ArrayLike) -> NDArray[np.int64]:
+    """Strip offsets n, integer-valued (of any sign)."""
+    arr = np.asarray(n)
+    if arr.dtype.kind in "iu":
+        return arr.astype(np.int64)
+    arr = real_array("n", arr)
+    if np.any(arr != np.round(arr)):
+        raise ValueError("n (the strip offset) must be integer-valued")
+    return arr.astype(np.int64)
+
+
+def frequencies(kappa: ArrayLike) -> NDArray[np.float64]:
+    """Strip reduced frequencies kappa >= 0."""
+    kappa = real_array("kappa", kappa)
+    if np.any(kappa < 0):
+        raise ValueError(f"kappa must be >= 0, got min {kappa.min()}")
+    return kappa
+
+
+def machs(mach: ArrayLike) -> NDArray[np.float64]:
+    """Mach numbers 0 <= M < 1."""
+    mach = real_array("mach", mach)
+    if np.any((mach < 0) | (mach >= 1)):
+        raise ValueError(
+            f"mach must satisfy 0 <= mach < 1 (subsonic), got range [{mach.min()}, {mach.max()}]"
+        )
+    return mach

@@ -1,1 +1,18 @@
-"""houbolt-tables runtime."""
+"""houbolt-tables: oscillatory subsonic lifting-surface aerodynamics from universal
+tables of Houbolt's strip-averaged modified kernel (AFFDL-TR-69-2).
+
+The runtime reads tables; it needs numpy and h5py only. The tables are made
+by the separate ``tablegen`` package.
+"""
+
+from importlib.metadata import PackageNotFoundError, version
+
+try:
+    __version__ = version("houbolt-tables")
+except PackageNotFoundError:  # running from a checkout that was never installed
+    __version__ = "0+unknown"
+
+from houbolt_tables.schema import TableFormatError
+from houbolt_tables.table import KernelTable, TableNotFoundError, load_table
+
+__all__ = ["KernelTable", "TableFormatError", "TableNotFoundError", "__version__", "load_table"]

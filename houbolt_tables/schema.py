@@ -1,0 +1,236 @@
+"""The table file format: the one definition that the writer and the reader follow.
+
+A table file is HDF5 (read and written through h5py) holding, for one grid of
+nodes, the tabulated quantity ``T`` of :mod:`houbolt_tables.transform` and the
+wake constant ``C_n(kappa)``. Its layout, format version ``FORMAT_VERSION``:
+
+datasets (axes are HDF5 dimension scales, so xarray shows named dimensions)
+    ``side`` (2,) int8            -1 upstream (X < 0), +1 downstream (X > 0)
+    ``n`` (n,) int32              strip offsets 0 .. n_max
+    ``u`` (u,) float64            log|X|, uniform nodes
+    ``tau`` (tau,) float64        kappa coordinate ``asinh(kappa/kappa0) + kappa/kappa1``, uniform
+    ``sigma`` (sigma,) float64    Mach coordinate ``-log(1 - M)``, uniform
+    ``kappa`` (tau,), ``mach`` (sigma,), ``x_abs`` (u,): the physical node values
+    ``t_real``, ``t_imag`` (side, n, tau, sigma, u) float32: ``T`` at the nodes
+    ``tau_wake`` (tau_wake,) float64, ``wake`` (n, tau_wake) float64: ``C_n`` on a
+        finer uniform tau grid (it is one-dimensional, so it costs nothing)
+
+root attributes
+    ``format`` (``FORMAT_NAME``), ``format_version`` (semver), ``table_version``,
+    ``conventions``, ``spec`` (JSON of the generating spec), ``package_version``,
+    ``interpolation`` (JSON: scheme and order the reader must use), ``transform``
+    (name of the tabulated quantity), ``kappa0``, ``kappa1``,
+    ``interpolation_error`` (JSON: measured against the direct kernel),
+    ``data_sha256`` (JSON: SHA-256 of each data array's little-endian bytes).
+
+The reader refuses a file whose format major version differs from its own.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+FORMAT_NAME = "houbolt-kbar-table"
+FORMAT_VERSION = "1.0.0"
+TRANSFORM = "phase-steady-v1"
+CONVENTIONS = (
+    "F = rho U lambda^2 Kbar (complex, time factor exp(+i omega t)); "
+    "X = (x_downwash - x_load)/lambda, downstream positive; n = receiving minus loaded strip; "
+    "kappa = omega lambda / U; beta^2 = 1 - M^2"
+)
+
+AXES = ("side", "n", "tau", "sigma", "u")
+AUX_AXES = {"kappa": "tau", "mach": "sigma", "x_abs": "u"}
+DATA = ("t_real", "t_imag")
+WAKE_AXIS = "tau_wake"
+WAKE = "wake"
+CHECKED = (*AXES, *AUX_AXES, *DATA, WAKE_AXIS, WAKE)
+
+
+class TableFormatError(ValueError):
+    """A table file is damaged, foreign, or of another format version."""
+
+
+def kappa_coordinate(kappa: ArrayLike, kappa0: float, kappa1: float) -> NDArray[np.float64]:
+    """``tau = asinh(kappa/kappa0) + kappa/kappa1``: logarithmic spacing between
+    kappa0 and kappa1 (features at kappa ~ 1/|X| and 1/n), uniform above."""
+    kappa = np.asarray(kappa, dtype=float)
+    return np.arcsinh(kappa / kappa0) + kappa / kappa1
+
+
+def kappa_from_coordinate(tau: ArrayLike, kappa0: float, kappa1: float) -> NDArray[np.float64]:
+    """Inverse of :func:`kappa_coordinate` (Newton's method; it is monotone)."""
+    tau = np.asarray(tau, dtype=float)
+    kappa = np.minimum(kappa0 * np.sinh(tau), kappa1 * tau)
+    for _ in range(60):
+        step = (kappa_coordinate(kappa, kappa0, kappa1) - tau) / (
+            1.0 / np.sqrt(kappa0**2 + kappa**2) + 1.0 / kappa1
+        )
+        kappa = np.maximum(kappa - step, 0.0)
+        if np.all(np.abs(step) <= 1e-15 * np.maximum(kappa, kappa0)):
+            break
+    return kappa
+
+
+def mach_coordinate(mach: ArrayLike) -> NDArray[np.float64]:
+    """``sigma = -log(1 - M)``: terms like 1/(1 - M) become exponentials in sigma."""
+    return -np.log1p(-np.asarray(mach, dtype=float))
+
+
+def mach_from_coordinate(sigma: ArrayLike) -> NDArray[np.float64]:
+    """Inverse of :func:`mach_coordinate`."""
+    return -np.expm1(-np.asarray(sigma, dtype=float))
+
+
+def array_digest(values: NDArray) -> str:
+    """SHA-256 of an array's values in little-endian, C-ordered bytes."""
+    arr = np.ascontiguousarray(values)
+    return hashlib.sha256(arr.astype(arr.dtype.newbyteorder("<"), copy=False).tobytes()).hexdigest()
+
+
+@dataclass(frozen=True)
+class TableContents:
+    """Everything a table file holds, in memory (what is written and what is read)."""
+
+    n: NDArray[np.int32]
+    u: NDArray[np.float64]
+    tau: NDArray[np.float64]
+    sigma: NDArray[np.float64]
+    values: NDArray[np.complex64]  # (side, n, tau, sigma, u)
+    tau_wake: NDArray[np.float64]
+    wake: NDArray[np.float64]  # (n, tau_wake)
+    attrs: dict[str, Any]
+
+    @property
+    def kappa0(self) -> float:
+        return float(self.attrs["kappa0"])
+
+    @property
+    def kappa1(self) -> float:
+        return float(self.attrs["kappa1"])
+
+    def arrays(self) -> dict[str, NDArray]:
+        """The datasets of the file, by name."""
+        return {
+            "side": np.array([-1, 1], dtype=np.int8),
+            "n": self.n.astype(np.int32),
+            "tau": self.tau,
+            "sigma": self.sigma,
+            "u": self.u,
+            "kappa": kappa_from_coordinate(self.tau, self.kappa0, self.kappa1),
+            "mach": mach_from_coordinate(self.sigma),
+            "x_abs": np.exp(self.u),
+            "t_real": self.values.real.astype(np.float32),
+            "t_imag": self.values.imag.astype(np.float32),
+            WAKE_AXIS: self.tau_wake,
+            WAKE: self.wake,
+        }
+
+
+def write(path, contents: TableContents) -> None:
+    """Write ``contents`` to ``path`` (the caller makes the write atomic).
+
+    No timestamps are stored, so the same contents give the same bytes.
+    """
+    import h5py
+
+    arrays = contents.arrays()
+    attrs = dict(contents.attrs)
+    attrs["format"] = FORMAT_NAME
+    attrs["format_version"] = FORMAT_VERSION
+    attrs["transform"] = TRANSFORM
+    attrs["conventions"] = CONVENTIONS
+    attrs["data_sha256"] = json.dumps({k: array_digest(arrays[k]) for k in CHECKED})
+    with h5py.File(path, "w", libver=("earliest", "v110"), track_order=True) as f:
+        for name in (*AXES, *AUX_AXES, WAKE_AXIS):
+            f.create_dataset(name, data=arrays[name], track_times=False)
+        for name in (*AXES, WAKE_AXIS):
+            f[name].make_scale(name)
+        for name in DATA:
+            dset = f.create_dataset(
+                name,
+                data=arrays[name],
+                chunks=(1, 1, *arrays[name].shape[2:]),
+                compression="gzip",
+                compression_opts=6,
+                shuffle=True,
+                fletcher32=True,
+                track_times=False,
+            )
+            for i, axis in enumerate(AXES):
+                dset.dims[i].attach_scale(f[axis])
+        wake = f.create_dataset(WAKE, data=arrays[WAKE], fletcher32=True, track_times=False)
+        wake.dims[0].attach_scale(f["n"])
+        wake.dims[1].attach_scale(f[WAKE_AXIS])
+        for aux, axis in AUX_AXES.items():
+            f[aux].dims[0].attach_scale(f[axis])
+        for key in sorted(attrs):
+            f.attrs[key] = attrs[key]
+
+
+def _major(version: str) -> int:
+    return int(str(version).split(".")[0])
+
+
+def read(path) -> TableContents:
+    """Read and check a table file.
+
+    Raises
+    ------
+    TableFormatError
+        If the file is not HDF5, not a table, of another format major
+        version, incomplete, or if any array fails its checksum.
+    FileNotFoundError
+        If there is no file at ``path``.
+    """
+    import h5py
+
+    try:
+        f = h5py.File(path, "r")
+    except FileNotFoundError:
+        raise
+    except OSError as exc:
+        raise TableFormatError(f"{path}: not a readable HDF5 file ({exc})") from exc
+    with f:
+        if f.attrs.get("format") != FORMAT_NAME:
+            raise TableFormatError(f"{path}: not a houbolt-tables kernel table (no format tag)")
+        version = str(f.attrs.get("format_version", "?"))
+        if _major(version) != _major(FORMAT_VERSION):
+            raise TableFormatError(
+                f"{path}: table format version {version} cannot be read by this reader "
+                f"(format version {FORMAT_VERSION}); rebuild the table or use a matching package"
+            )
+        try:
+            arrays = {name: f[name][()] for name in CHECKED}
+            attrs = {key: _plain(f.attrs[key]) for key in f.attrs}
+        except (KeyError, OSError) as exc:
+            raise TableFormatError(f"{path}: damaged or incomplete table ({exc})") from exc
+    digests = json.loads(attrs["data_sha256"])
+    for name in CHECKED:
+        if digests.get(name) != array_digest(arrays[name]):
+            raise TableFormatError(f"{path}: checksum mismatch in dataset '{name}'")
+    return TableContents(
+        n=arrays["n"],
+        u=arrays["u"],
+        tau=arrays["tau"],
+        sigma=arrays["sigma"],
+        values=(arrays["t_real"] + 1j * arrays["t_imag"]).astype(np.complex64),
+        tau_wake=arrays[WAKE_AXIS],
+        wake=arrays[WAKE],
+        attrs=attrs,
+    )
+
+
+def _plain(value: Any) -> Any:
+    """HDF5 attribute values as plain Python objects."""
+    if isinstance(value, bytes):
+        return value.decode()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value

@@ -1,0 +1,245 @@
+"""Building a table file: chunks of exact kernel values, in parallel, resumable.
+
+The work is cut into chunks (one strip offset n and a block of kappa nodes,
+all Mach and X nodes). Each finished chunk is saved at once into a cache
+folder beside the target (``<target>.parts/``), so an interrupted build
+(Ctrl-C, a killed job, a lost Dask worker) resumes with the chunks still
+missing. Only when every chunk is there is the table assembled, checked
+against the direct kernel at random points, written to a temporary name and
+renamed to the target: a file at the target path is always complete.
+
+Chunks are computed by joblib workers (``backend="loky"``, local processes)
+or on a Dask cluster through joblib's Dask backend (``backend="dask"``);
+results travel back to this process, which alone writes files, so workers
+need no shared file system. The values do not depend on the backend, the
+number of workers or the order in which chunks finish.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+from pathlib import Path
+
+import joblib
+import numpy as np
+from tqdm.auto import tqdm
+
+from houbolt_tables import __version__, schema, transform
+from houbolt_tables.table import KernelTable
+from tablegen.kernel import kbar, wake_constant
+from tablegen.spec import TableSpec
+
+log = logging.getLogger(__name__)
+
+_SPEC_FILE = "spec.json"
+
+
+def compute_chunk(spec: TableSpec, n: int, k_first: int) -> np.ndarray:
+    """Tabulated values ``T`` of one chunk: shape (2, kappa block, mach, x).
+
+    Every (kappa, M) row is one call of the direct kernel over all X nodes of
+    both signs, which shares the quadrature of the whole row.
+    """
+    kappas = spec.kappa[k_first : k_first + spec.kappa_block]
+    x_abs = np.exp(spec.u)
+    x = np.concatenate([-x_abs, x_abs])
+    out = np.empty((2, len(kappas), spec.mach_nodes, spec.x_nodes), dtype=complex)
+    for i, kappa in enumerate(kappas):
+        wake = wake_constant(n, kappa)
+        for j, mach in enumerate(spec.mach):
+            f = kbar(x, n, kappa, mach)
+            t = transform.encode(f, x, n, kappa, mach, wake)
+            out[:, i, j, :] = t.reshape(2, spec.x_nodes)
+    return out
+
+
+def _chunk_task(spec_json: str, n: int, k_first: int) -> tuple[int, int, np.ndarray]:
+    return n, k_first, compute_chunk(TableSpec.from_json(spec_json), n, k_first)
+
+
+def _chunk_path(parts: Path, n: int, k_first: int) -> Path:
+    return parts / f"chunk-n{n:04d}-k{k_first:04d}.npy"
+
+
+def _save_atomic(path: Path, array: np.ndarray) -> None:
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "wb") as f:
+        np.save(f, array)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _load_chunk(path: Path, shape: tuple[int, ...]) -> np.ndarray | None:
+    """A cached chunk, or None if it is missing or unreadable (then recomputed)."""
+    try:
+        array = np.load(path)
+    except (OSError, ValueError, EOFError):
+        return None
+    return array if array.shape == shape and array.dtype == complex else None
+
+
+def _open_cache(parts: Path, spec: TableSpec) -> None:
+    parts.mkdir(parents=True, exist_ok=True)
+    marker = parts / _SPEC_FILE
+    if marker.exists():
+        if marker.read_text() != spec.to_json():
+            raise ValueError(
+                f"{parts} holds chunks of another TableSpec; delete it to start afresh "
+                "or build to another path"
+            )
+    else:
+        marker.write_text(spec.to_json())
+
+
+def _parallel_context(backend: str, client):
+    if backend == "dask":
+        if client is None:
+            from distributed import get_client
+
+            client = get_client()  # raises ValueError when there is no cluster
+        return joblib.parallel_config(backend="dask", client=client)
+    return joblib.parallel_config(backend=backend)
+
+
+def generate(
+    spec: TableSpec,
+    path: str | Path,
+    n_jobs: int = -1,
+    backend: str = "loky",
+    *,
+    client=None,
+    progress: bool = True,
+) -> Path:
+    """Build the table ``spec`` into the file ``path``.
+
+    Parameters
+    ----------
+    spec : TableSpec
+        What to tabulate.
+    path : str or Path
+        The table file to write. Chunks are cached in ``<path>.parts/`` until
+        the file is complete; a rerun after an interruption resumes there.
+    n_jobs : int
+        joblib workers (-1: all cores; for Dask, the cluster decides).
+    backend : {"loky", "dask", "threading", "sequential"}
+        joblib backend. ``"dask"`` uses ``client`` or the current
+        ``dask.distributed`` client.
+    client : dask.distributed.Client, optional
+        The cluster to use with ``backend="dask"``.
+    progress : bool
+        Show a tqdm progress bar (chunks done, ETA).
+
+    Returns
+    -------
+    Path
+        ``path``, written atomically.
+    """
+    path = Path(path)
+    parts = path.with_name(path.name + ".parts")
+    _open_cache(parts, spec)
+    chunk_shape = (2, spec.kappa_block, spec.mach_nodes, spec.x_nodes)
+    values = np.empty(spec.shape, dtype=complex)
+    missing = []
+    for n, k in spec.chunks():
+        shape = (2, min(spec.kappa_block, spec.kappa_nodes - k), *chunk_shape[2:])
+        cached = _load_chunk(_chunk_path(parts, n, k), shape)
+        if cached is None:
+            missing.append((n, k))
+        else:
+            values[:, n, k : k + shape[1]] = cached
+    total = len(spec.chunks())
+    log.info(
+        "%s: %d of %d chunks cached, %d to compute", path, total - len(missing), total, len(missing)
+    )
+    if missing:
+        spec_json = spec.to_json()
+        with _parallel_context(backend, client):
+            results = joblib.Parallel(n_jobs=n_jobs, return_as="generator_unordered")(
+                joblib.delayed(_chunk_task)(spec_json, n, k) for n, k in missing
+            )
+            bar = tqdm(
+                results,
+                total=total,
+                initial=total - len(missing),
+                unit="chunk",
+                desc=path.name,
+                disable=not progress,
+            )
+            for n, k, chunk in bar:
+                _save_atomic(_chunk_path(parts, n, k), chunk)
+                values[:, n, k : k + chunk.shape[1]] = chunk
+    contents = _assemble(spec, values)
+    tmp = path.with_name(path.name + ".tmp")
+    schema.write(tmp, contents)
+    os.replace(tmp, path)
+    for chunk in parts.iterdir():
+        chunk.unlink()
+    parts.rmdir()
+    log.info("%s: written", path)
+    return path
+
+
+def _assemble(spec: TableSpec, values: np.ndarray) -> schema.TableContents:
+    """File contents from the chunk values, with the measured interpolation error."""
+    tau_wake = spec.tau_wake
+    kappa_wake = schema.kappa_from_coordinate(tau_wake, spec.kappa0, spec.kappa1)
+    wake = wake_constant(spec.n[:, None], kappa_wake[None, :])
+    attrs = {
+        "table_version": spec.version,
+        "spec": spec.to_json(),
+        "package_version": __version__,
+        "interpolation": json.dumps(
+            {
+                "scheme": "lagrange-uniform",
+                "order": {"u": spec.order, "tau": spec.order, "sigma": spec.order},
+            },
+            sort_keys=True,
+        ),
+        "kappa0": spec.kappa0,
+        "kappa1": spec.kappa1,
+    }
+    contents = schema.TableContents(
+        n=spec.n.astype(np.int32),
+        u=spec.u,
+        tau=spec.tau,
+        sigma=spec.sigma,
+        values=values.astype(np.complex64),
+        tau_wake=tau_wake,
+        wake=wake,
+        attrs=attrs,
+    )
+    attrs["interpolation_error"] = json.dumps(measure_error(KernelTable(contents), spec))
+    return contents
+
+
+def error_metric(approx: np.ndarray, exact: np.ndarray) -> np.ndarray:
+    """``|approx - exact| / (|exact| + 0.01)``: below 1e-5 exactly when the error
+    is within 1e-5 relative with an absolute floor of 1e-7."""
+    return np.abs(approx - exact) / (np.abs(exact) + 0.01)
+
+
+def random_points(spec: TableSpec, count: int, seed: int) -> tuple[np.ndarray, ...]:
+    """Random (x, n, kappa, mach) over the table's domain, off the nodes."""
+    rng = np.random.default_rng(seed)
+    x = np.exp(rng.uniform(np.log(spec.x_min), np.log(spec.x_max), count))
+    x *= rng.choice([-1.0, 1.0], count)
+    n = rng.integers(0, spec.n_max + 1, count)
+    kappa = spec.kappa_max * rng.uniform(0, 1, count) ** 2  # more points at small kappa
+    mach = rng.uniform(0, spec.mach_max, count)
+    return x, n, kappa, mach
+
+
+def measure_error(table: KernelTable, spec: TableSpec, seed: int = 0) -> dict:
+    """Interpolation error of ``table`` against the direct kernel at random points."""
+    points = random_points(spec, spec.check_points, seed)
+    metric = error_metric(table.kbar(*points), kbar(*points))
+    return {
+        "metric": "|F_table - F| / (|F| + 0.01)",
+        "points": spec.check_points,
+        "seed": seed,
+        "max": float(metric.max()),
+        "p99": float(np.quantile(metric, 0.99)),
+    }

@@ -1,0 +1,168 @@
+"""TableSpec: the axes of a table, how they are sampled, and how it is chunked."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+
+import numpy as np
+
+from houbolt_tables import schema
+
+
+@dataclass(frozen=True)
+class TableSpec:
+    """Axes and sampling of one kernel table.
+
+    The tabulated quantity is :mod:`houbolt_tables.transform`'s ``T`` on
+    uniform nodes of ``u = log|X|`` (both signs of X), the integer strip
+    offsets ``0 .. n_max``, ``tau`` (kappa coordinate, see
+    :func:`houbolt_tables.schema.kappa_coordinate`) and ``sigma = -log(1 - M)``.
+
+    Attributes
+    ----------
+    name, version : str
+        The table's name and version; the file is ``{name}-{version}.h5``.
+    x_min, x_max : float
+        Range of |X| (strip widths).
+    x_nodes : int
+        Nodes in log|X| on each side of the load.
+    n_max : int
+        Largest strip offset.
+    kappa_max : float
+        Largest strip reduced frequency; the smallest is 0.
+    kappa_nodes : int
+        Nodes in tau.
+    kappa0, kappa1 : float
+        Parameters of the kappa coordinate.
+    mach_max : float
+        Largest Mach number; the smallest is 0.
+    mach_nodes : int
+        Nodes in sigma.
+    order : int
+        Nodes per axis of the interpolation stencil (4: cubic).
+    wake_oversampling : int
+        The wake constant is stored on this many times more tau nodes.
+    check_points : int
+        Random points at which the generator measures the interpolation
+        error against the direct kernel and stores it in the file.
+    kappa_block : int
+        kappa nodes per chunk of work (a chunk is one n and a kappa block).
+    """
+
+    name: str = "houbolt-kbar"
+    version: str = "1.0.0"
+    x_min: float = 0.05
+    x_max: float = 64.0
+    x_nodes: int = 110
+    n_max: int = 64
+    kappa_max: float = 2.0
+    kappa_nodes: int = 40
+    kappa0: float = 0.01
+    kappa1: float = 0.5
+    mach_max: float = 0.9
+    mach_nodes: int = 20
+    order: int = 4
+    wake_oversampling: int = 8
+    check_points: int = 2000
+    kappa_block: int = 8
+
+    def __post_init__(self) -> None:
+        if not 0 < self.x_min < self.x_max:
+            raise ValueError(f"need 0 < x_min < x_max, got {self.x_min}, {self.x_max}")
+        if not 0 <= self.mach_max < 1:
+            raise ValueError(f"mach_max must be in [0, 1), got {self.mach_max}")
+        if self.kappa_max <= 0 or self.kappa0 <= 0 or self.kappa1 <= 0:
+            raise ValueError("kappa_max, kappa0 and kappa1 must be positive")
+        for name in ("x_nodes", "kappa_nodes", "mach_nodes"):
+            if getattr(self, name) < self.order:
+                raise ValueError(f"{name} must be at least order = {self.order}")
+        if self.n_max < 0 or self.kappa_block < 1:
+            raise ValueError("n_max must be >= 0 and kappa_block >= 1")
+
+    @classmethod
+    def default(cls) -> TableSpec:
+        """The shipped table: 0.05 <= |X| <= 64, n = 0..64, kappa <= 2, M <= 0.9."""
+        return cls()
+
+    @classmethod
+    def ci(cls) -> TableSpec:
+        """A small table for tests: builds in seconds on 2 cores."""
+        return cls(
+            name="houbolt-kbar-ci",
+            x_min=0.1,
+            x_max=8.0,
+            x_nodes=40,
+            n_max=3,
+            kappa_max=1.0,
+            kappa_nodes=12,
+            mach_max=0.6,
+            mach_nodes=8,
+            check_points=200,
+            kappa_block=4,
+        )
+
+    @classmethod
+    def from_json(cls, text: str) -> TableSpec:
+        """A spec from its JSON (as written by :meth:`to_json`)."""
+        data = json.loads(text)
+        known = {f.name for f in fields(cls)}
+        unknown = set(data) - known
+        if unknown:
+            raise ValueError(f"unknown TableSpec fields: {sorted(unknown)}")
+        return cls(**data)
+
+    @classmethod
+    def load(cls, path: str | Path) -> TableSpec:
+        """A spec from a JSON file."""
+        return cls.from_json(Path(path).read_text())
+
+    def to_json(self) -> str:
+        """Canonical JSON (sorted keys), stored in the file and the chunk cache."""
+        return json.dumps(asdict(self), sort_keys=True)
+
+    @property
+    def filename(self) -> str:
+        return f"{self.name}-{self.version}.h5"
+
+    # Nodes --------------------------------------------------------------
+
+    @property
+    def n(self) -> np.ndarray:
+        return np.arange(self.n_max + 1)
+
+    @property
+    def u(self) -> np.ndarray:
+        return np.linspace(np.log(self.x_min), np.log(self.x_max), self.x_nodes)
+
+    @property
+    def tau(self) -> np.ndarray:
+        top = schema.kappa_coordinate(self.kappa_max, self.kappa0, self.kappa1)
+        return np.linspace(0.0, float(top), self.kappa_nodes)
+
+    @property
+    def tau_wake(self) -> np.ndarray:
+        top = self.tau[-1]
+        return np.linspace(0.0, top, (self.kappa_nodes - 1) * self.wake_oversampling + 1)
+
+    @property
+    def sigma(self) -> np.ndarray:
+        return np.linspace(0.0, float(schema.mach_coordinate(self.mach_max)), self.mach_nodes)
+
+    @property
+    def kappa(self) -> np.ndarray:
+        return schema.kappa_from_coordinate(self.tau, self.kappa0, self.kappa1)
+
+    @property
+    def mach(self) -> np.ndarray:
+        return schema.mach_from_coordinate(self.sigma)
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Shape of the tabulated array (side, n, tau, sigma, u)."""
+        return (2, self.n_max + 1, self.kappa_nodes, self.mach_nodes, self.x_nodes)
+
+    def chunks(self) -> list[tuple[int, int]]:
+        """Units of work: (n, first kappa index), each ``kappa_block`` kappa nodes."""
+        return [(int(n), k) for n in self.n for k in range(0, self.kappa_nodes, self.kappa_block)]

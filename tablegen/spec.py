@@ -55,14 +55,14 @@ class TableSpec:
     version: str = "1.0.0"
     x_min: float = 0.05
     x_max: float = 64.0
-    x_nodes: int = 110
+    x_nodes: int = 90
     n_max: int = 64
     kappa_max: float = 2.0
-    kappa_nodes: int = 40
+    kappa_nodes: int = 36
     kappa0: float = 0.01
     kappa1: float = 0.5
     mach_max: float = 0.9
-    mach_nodes: int = 20
+    mach_nodes: int = 18
     order: int = 4
     wake_oversampling: int = 8
     check_points: int = 2000

@@ -1,0 +1,184 @@
+"""Command line: ``houbolt-tables generate | info | verify | build-shipped``."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import os
+import shutil
+import sys
+from pathlib import Path
+
+from houbolt_tables import load_table
+from houbolt_tables.table import MANIFEST, TableNotFoundError, default_table_path, file_sha256
+from tablegen.generate import error_metric, generate, random_points
+from tablegen.kernel import kbar
+from tablegen.spec import TableSpec
+
+log = logging.getLogger("houbolt-tables")
+
+#: The specs whose tables ship in tables/ (``make tables`` rebuilds them).
+SHIPPED = (TableSpec.default,)
+
+
+def _spec(text: str) -> TableSpec:
+    if text == "default":
+        return TableSpec.default()
+    if text == "ci":
+        return TableSpec.ci()
+    return TableSpec.load(text)
+
+
+def _cmd_generate(args: argparse.Namespace) -> int:
+    client = None
+    backend = "loky"
+    if args.scheduler:
+        from distributed import Client
+
+        client, backend = Client(args.scheduler), "dask"
+    generate(_spec(args.spec), args.out, n_jobs=args.jobs, backend=backend, client=client)
+    return 0
+
+
+def _table(path: str | None):
+    return load_table(path if path else default_table_path())
+
+
+def _cmd_info(args: argparse.Namespace) -> int:
+    table = _table(args.path)
+    attrs = table.attrs
+    print(f"file            {table.source} ({table.source.stat().st_size:,} bytes)")
+    print(f"format          {attrs['format']} {attrs['format_version']}")
+    print(f"table version   {table.version}")
+    print(f"conventions     {attrs['conventions']}")
+    for axis, (lo, hi) in table.domain.items():
+        print(f"domain {axis:<8} [{lo:g}, {hi:g}]")
+    print(f"interpolation   {attrs['interpolation']}")
+    print(f"measured error  {attrs['interpolation_error']}")
+    print("checksums       ok (data arrays; manifest where present)")
+    return 0
+
+
+def _cmd_verify(args: argparse.Namespace) -> int:
+    table = _table(args.path)
+    spec = TableSpec.from_json(table.attrs["spec"])
+    stated = json.loads(table.attrs["interpolation_error"])["max"]
+    points = random_points(spec, args.samples, seed=args.seed)
+    worst = float(error_metric(table.kbar(*points), kbar(*points)).max())
+    print(
+        f"{table.source}: checksums ok; worst error at {args.samples} random points "
+        f"{worst:.3g} (stated {stated:.3g})"
+    )
+    return 0 if worst <= stated * 1.5 else 1
+
+
+def _manifest(folder: Path) -> dict:
+    path = folder / MANIFEST
+    return json.loads(path.read_text()) if path.is_file() else {"files": {}}
+
+
+def _cmd_build_shipped(args: argparse.Namespace) -> int:
+    folder = Path(args.tables)
+    build = folder / ".build"
+    build.mkdir(parents=True, exist_ok=True)
+    manifest = _manifest(folder)
+    status = 0
+    for make_spec in SHIPPED:
+        spec = make_spec()
+        built = generate(spec, build / spec.filename, n_jobs=args.jobs)
+        entry = {"sha256": file_sha256(built), "size": built.stat().st_size}
+        known = manifest["files"].get(spec.filename)
+        target = folder / spec.filename
+        if known is None:
+            os.replace(built, target)
+            manifest["files"][spec.filename] = entry
+            log.info("%s: new table, added to %s", target, MANIFEST)
+        elif known == entry:
+            os.replace(built, target)
+            log.info("%s: rebuilt, identical to the manifest (sha256 %s)", target, entry["sha256"])
+        else:
+            log.error(
+                "%s: the rebuild differs from the manifest (sha256 %s, expected %s); "
+                "the new build is kept at %s and nothing was overwritten",
+                target,
+                entry["sha256"],
+                known["sha256"],
+                built,
+            )
+            status = 1
+    (folder / MANIFEST).write_text(json.dumps(manifest, indent=2, sort_keys=True) + "\n")
+    if status == 0:
+        shutil.rmtree(build, ignore_errors=True)
+    return status
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="houbolt-tables",
+        description="Build, inspect and check tables of Houbolt's strip-averaged kernel.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True)
+
+    gen = sub.add_parser(
+        "generate",
+        help="build a table (resumable)",
+        description="Build a table file. Interrupted builds resume from <OUT>.parts/.",
+        epilog="examples:\n  houbolt-tables generate --spec ci --out ci.h5\n"
+        "  houbolt-tables generate --spec big.json --out big.h5 --scheduler tcp://host:8786",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    gen.add_argument("--spec", default="default", help="default, ci, or a TableSpec JSON file")
+    gen.add_argument("--out", required=True, help="table file to write")
+    gen.add_argument("--jobs", type=int, default=-1, help="local workers (default: all cores)")
+    gen.add_argument("--scheduler", help="address of a running Dask scheduler to compute on")
+    gen.set_defaults(func=_cmd_generate)
+
+    info = sub.add_parser(
+        "info",
+        help="describe a table",
+        description="Format, versions, domain, interpolation and checksum status of a table.",
+        epilog="examples:\n  houbolt-tables info\n  houbolt-tables info ci.h5",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    info.add_argument("path", nargs="?", help="table file (default: the shipped table)")
+    info.set_defaults(func=_cmd_info)
+
+    ver = sub.add_parser(
+        "verify",
+        help="check a table against the direct kernel",
+        description="Check the checksums and recompute random points with the direct kernel; "
+        "exit status 1 if the error exceeds the table's stated accuracy.",
+        epilog="examples:\n  houbolt-tables verify --samples 20\n  houbolt-tables verify ci.h5",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    ver.add_argument("path", nargs="?", help="table file (default: the shipped table)")
+    ver.add_argument("--samples", type=int, default=20, help="random points (default 20)")
+    ver.add_argument("--seed", type=int, default=12345, help="random seed")
+    ver.set_defaults(func=_cmd_verify)
+
+    ship = sub.add_parser(
+        "build-shipped",
+        help="rebuild the shipped tables and check them against the manifest",
+        description="What `make tables` runs: rebuild each shipped table, compare its sha256 "
+        "with tables/MANIFEST.json, and never overwrite a table that differs.",
+    )
+    ship.add_argument("--tables", default="tables", help="folder of the shipped tables")
+    ship.add_argument("--jobs", type=int, default=-1, help="local workers (default: all cores)")
+    ship.set_defaults(func=_cmd_build_shipped)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``houbolt-tables`` console script."""
+    logging.basicConfig(level=logging.INFO, format="%(levelname)s %(message)s")
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (TableNotFoundError, ValueError, OSError) as exc:
+        print(f"houbolt-tables: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

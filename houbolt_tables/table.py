@@ -189,11 +189,29 @@ class KernelTable:
 
         c = self._c
         tau = schema.kappa_coordinate(kappa, c.kappa0, c.kappa1)
-        coords = {"u": np.log(np.abs(x)), "tau": tau, "sigma": schema.mach_coordinate(mach)}
-        stencils = [
-            interp.stencil(coords[a], *self._axes[a], self._order[a]) for a in ("tau", "sigma", "u")
-        ]
+        sigma = schema.mach_coordinate(mach)
+        u_stencil = interp.stencil(np.log(np.abs(x)), *self._axes["u"], self._order["u"])
         lead = (x > 0).astype(np.intp) * len(c.n) + n
-        t = interp.tensor(c.values, lead, stencils)
+        if kappa.size and np.all(kappa == kappa[0]) and np.all(mach == mach[0]):
+            # One (kappa, M) for all points, as in a matrix: interpolate the
+            # table to that (kappa, M) once, then along log|X| per point.
+            plane = self._plane(tau[:1], sigma[:1])
+            t = interp.tensor(plane, lead, [u_stencil])
+        else:
+            stencils = [
+                interp.stencil(tau, *self._axes["tau"], self._order["tau"]),
+                interp.stencil(sigma, *self._axes["sigma"], self._order["sigma"]),
+                u_stencil,
+            ]
+            t = interp.tensor(c.values, lead, stencils)
         wake = interp.tensor(c.wake, n, [interp.stencil(tau, *self._wake_axis, self._order["tau"])])
         return transform.decode(t, x, n, kappa, mach, wake).reshape(shape)
+
+    def _plane(self, tau: NDArray, sigma: NDArray) -> NDArray[np.complex128]:
+        """The table interpolated to one (kappa, M): shape (side, n, u)."""
+        (j, wt), (k, ws) = (
+            interp.stencil(tau, *self._axes["tau"], self._order["tau"]),
+            interp.stencil(sigma, *self._axes["sigma"], self._order["sigma"]),
+        )
+        block = self._c.values[:, :, j[0] : j[0] + len(wt[0]), k[0] : k[0] + len(ws[0]), :]
+        return np.einsum("snabu,a,b->snu", block, wt[0], ws[0])

@@ -50,11 +50,29 @@ def steady_kbar(x: ArrayLike, n: ArrayLike, mach: ArrayLike) -> NDArray[np.float
     x = _validate.offsets(x)
     n = np.abs(_validate.strips(n))
     mach = _validate.machs(mach)
-    x, n, mach = np.broadcast_arrays(x, n, mach)
-    beta2 = 1.0 - mach**2
-    upper = _antiderivative(x, n + 0.5, beta2)
-    lower = _antiderivative(x, np.where(n == 0, 0.5, n - 0.5), beta2)
-    return np.where(n == 0, 2.0 * upper, upper - lower)
+    return strip_average(x, n, 1.0 - mach**2)
+
+
+def strip_average(x: NDArray, n: NDArray, beta2: NDArray) -> NDArray[np.float64]:
+    """:func:`steady_kbar` of unchecked arrays: x != 0, integer n >= 0, beta^2 = 1 - M^2.
+
+    The steady kernel depends on M through beta^2 only, so tables may pad
+    their Mach axis below M = 0 with it. For n != 0 the difference
+    ``G(b) - G(a)`` (a, b = n -+ 1/2) is taken in the form
+    ``(1/4pi)(1/a - 1/b)[1 + X (1/a + 1/b)/(S_a + S_b)]``, ``S_Y = R/Y``, whose
+    bracket upstream is ``sum_Y beta^2/(S_Y + |X|/Y) / (S_a + S_b)``: nothing
+    cancels, at any |X| or n.
+    """
+    x, n, beta2 = np.broadcast_arrays(x, n, beta2)
+    centre = 2.0 * _antiderivative(x, np.full(x.shape, 0.5), beta2)
+    a = np.where(n == 0, 0.5, n - 0.5)
+    b = n + 0.5
+    sa, sb = np.sqrt(x**2 / a**2 + beta2), np.sqrt(x**2 / b**2 + beta2)
+    ax = np.abs(x)
+    upstream = (beta2 / (sa + ax / a) + beta2 / (sb + ax / b)) / (sa + sb)
+    downstream = 1.0 + x * (1.0 / a + 1.0 / b) / (sa + sb)
+    strips = (1.0 / a - 1.0 / b) * np.where(x < 0, upstream, downstream) / _FOUR_PI
+    return np.where(n == 0, centre, strips)
 
 
 def steady_wake(n: ArrayLike) -> NDArray[np.float64]:

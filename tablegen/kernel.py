@@ -43,7 +43,7 @@ from houbolt_tables import _validate
 # The closed form lives in the runtime, which needs it without quadrature.
 from houbolt_tables.steady import steady_kbar as kbar_steady
 
-__all__ = ["kbar", "kbar_steady", "kernel", "wake_constant"]
+__all__ = ["kbar", "kbar_row", "kbar_steady", "kernel", "wake_constant"]
 
 _FOUR_PI = 4.0 * np.pi
 # Gauss-Legendre orders. Panels no longer than the local scale of the
@@ -240,7 +240,7 @@ def _oscillatory_tails(x1, integrand, scale0, singular_radius, kappa, mach):
     """
     beta2 = 1.0 - mach**2
     a = kappa / beta2
-    fast = kappa / (1.0 - mach)  # the faster of the two phases, a + mu
+    fast = kappa / (1.0 - abs(mach))  # the faster of the two phases a -+ mu
     wavelength = 2 * np.pi / fast if kappa > 0 else np.inf
     t_end = max(x1[-1], 2.0 * singular_radius + 1.0, _T_MIN)
     edges = np.union1d(_panel_edges(x1[0], t_end, scale0, wavelength), x1)
@@ -272,23 +272,40 @@ def _oscillatory_tails(x1, integrand, scale0, singular_radius, kappa, mach):
     return tail_p[at], tail_q[at]
 
 
+def _ray_nodes(t_end: float, decay: float) -> tuple[NDArray, NDArray]:
+    """Nodes s and weights ds on [0, inf) for an integrand that decays
+    algebraically on the scale t_end and like ``exp(-decay s)``.
+
+    Where the exponential takes over first (``decay t_end >= 1``), or alone
+    is missing (``decay = 0``), one map ``s = L w / (1 - w)`` does. Otherwise
+    ``v = log(1 + s/t_end)`` covers the algebraic decay on [0, 1/decay] over
+    all its scales and ``s = (1 + w/(1 - w)) / decay`` the exponential tail.
+    """
+    nodes, weights = _gauss01(_RAY_ORDER)
+    rational, jacobian = nodes / (1.0 - nodes), weights / (1.0 - nodes) ** 2
+    if decay == 0.0 or decay * t_end >= 1.0:
+        length = t_end if decay == 0.0 else 1.0 / decay
+        return length * rational, length * jacobian
+    top = np.log1p(1.0 / (decay * t_end))
+    v = top * nodes
+    near = (t_end * np.expm1(v), top * weights * t_end * np.exp(v))
+    far = ((1.0 + rational) / decay, jacobian / decay)
+    return np.concatenate([near[0], far[0]]), np.concatenate([near[1], far[1]])
+
+
 def _ray_tails(t_end, integrand, kappa, mach):
     """``Int_{t_end}^inf h(t) exp(-+i a t) dt`` along the rays ``t = t_end -+ i s``.
 
     Along them the phases ``exp(-i(a + mu)t)`` and ``exp(+i(a - mu)t)`` decay
-    like ``exp(-kappa s/(1 -+ M))``; ``s = L w / (1 - w)`` with L the shorter of
-    t_end and the decay length keeps the integrand smooth in w on [0, 1).
+    like ``exp(-kappa s/(1 -+ M))`` (:func:`_ray_nodes` places the nodes).
     """
     beta2 = 1.0 - mach**2
     a, mu = kappa / beta2, kappa * mach / beta2
-    nodes, weights = _gauss01(_RAY_ORDER)
     out = []
     for sign, decay in ((-1.0, kappa / (1.0 - mach)), (1.0, kappa / (1.0 + mach))):
-        length = t_end if decay * t_end <= 1.0 else 1.0 / decay
-        s = length * nodes / (1.0 - nodes)
-        ds = length * weights / (1.0 - nodes) ** 2
+        s, ds = _ray_nodes(t_end, decay)
         t = t_end + sign * 1j * s
-        # h exp(-+i a t) = [h exp(i mu t)] exp(-i (mu +- a) t), the latter decaying.
+        # h exp(-+i a t) = [h exp(i mu t)] exp(-i (mu -+ a) t), the latter decaying.
         f = integrand(t, True) * np.exp(-1j * (mu - sign * a) * t)
         out.append(sign * 1j * np.sum(ds * f))
     return out[0], out[1]
@@ -334,6 +351,19 @@ def _point_row(x: NDArray, y: float, kappa: float, mach: float) -> NDArray[np.co
     wake = _xk1(np.asarray(kappa * y)) / (2 * np.pi * y**2)
     p, q, x1 = p[inverse], q[inverse], x1[inverse]
     return np.where(x <= 0, np.exp(1j * kappa * x1) * p, np.exp(-1j * kappa * x1) * (wake - q))
+
+
+def kbar_row(x: ArrayLike, n: int, kappa: float, mach: float) -> NDArray[np.complex128]:
+    """:func:`kbar` along one row of fixed (n, kappa, M), sharing one quadrature.
+
+    Unlike :func:`kbar` it accepts -1 < M < 0: the kernel continues smoothly
+    there, and tables use such nodes to centre their interpolation stencils
+    up to M = 0.
+    """
+    x = _validate.offsets(x)
+    if not (-1.0 < mach < 1.0 and kappa >= 0):
+        raise ValueError(f"kbar_row needs |mach| < 1 and kappa >= 0, got {mach}, {kappa}")
+    return _strip_row(x, abs(int(n)), float(kappa), float(mach))
 
 
 def _by_rows(row, x, offset, kappa, mach):

@@ -46,7 +46,7 @@ def stencil(
 
 def tensor(
     table: NDArray, index: NDArray[np.intp], stencils: list[tuple[NDArray, NDArray]]
-) -> NDArray:
+) -> NDArray[np.complex128]:
     """Tensor-product interpolation over the trailing axes of ``table``.
 
     Parameters
@@ -60,23 +60,33 @@ def tensor(
 
     Returns
     -------
-    ndarray, shape (N,)
+    ndarray of complex, shape (N,)
     """
     lead = table.shape[: table.ndim - len(stencils)]
     trail = table.shape[len(lead) :]
     flat = table.reshape(-1)
     strides = np.cumprod((1, *trail[::-1]))[::-1]  # element strides of lead, trail axes
     base = index * strides[0]
-    for (first, _), stride in zip(stencils, strides[1:], strict=True):
+    offsets = np.zeros(1, dtype=np.intp)
+    for (first, weights), stride in zip(stencils, strides[1:], strict=True):
         base = base + first * stride
-    out = np.zeros(len(base), dtype=np.result_type(table.dtype, np.float64))
-    # Sum over every stencil node of the product of its weights.
+        offsets = (offsets[:, None] + stride * np.arange(weights.shape[1])).ravel()
     orders = [w.shape[1] for _, w in stencils]
-    for offsets in np.ndindex(*orders):
-        weight = np.ones(len(base))
-        shift = 0
-        for (_, w), j, stride in zip(stencils, offsets, strides[1:], strict=True):
-            weight = weight * w[:, j]
-            shift += j * stride
-        out += weight * flat[base + shift]
+    out = np.empty(len(base), dtype=complex)
+    # Blocks keep the gathered stencils (block x prod(orders) values) in cache.
+    for start in range(0, len(base), _BLOCK):
+        part = slice(start, start + _BLOCK)
+        values = flat[base[part, None] + offsets].reshape(-1, *orders)
+        # Contract the last axis (contiguous in the table) first.
+        for _, weights in stencils[::-1]:
+            values = np.einsum("...j,...j->...", values, _broadcastable(weights[part], values))
+        out[part] = values
     return out
+
+
+_BLOCK = 8192
+
+
+def _broadcastable(weights: NDArray, values: NDArray) -> NDArray:
+    """(B, p) weights shaped to multiply (B, ..., p) values."""
+    return weights.reshape(weights.shape[0], *([1] * (values.ndim - 2)), weights.shape[1])

@@ -21,6 +21,8 @@ root attributes
     ``interpolation`` (JSON: scheme and order the reader must use), ``transform``
     (name of the tabulated quantity), ``kappa0``, ``kappa1``,
     ``interpolation_error`` (JSON: measured against the direct kernel),
+    ``domain`` (JSON: bounds of |x|, |n|, kappa, mach that lookups may use; the
+    nodes extend beyond them so that every stencil inside is centred),
     ``data_sha256`` (JSON: SHA-256 of each data array's little-endian bytes).
 
 The reader refuses a file whose format major version differs from its own.
@@ -38,7 +40,7 @@ from numpy.typing import ArrayLike, NDArray
 
 FORMAT_NAME = "houbolt-kbar-table"
 FORMAT_VERSION = "1.0.0"
-TRANSFORM = "phase-steady-v1"
+TRANSFORM = "phase-steady-wake-handover-v1"
 CONVENTIONS = (
     "F = rho U lambda^2 Kbar (complex, time factor exp(+i omega t)); "
     "X = (x_downwash - x_load)/lambda, downstream positive; n = receiving minus loaded strip; "
@@ -65,8 +67,9 @@ def kappa_coordinate(kappa: ArrayLike, kappa0: float, kappa1: float) -> NDArray[
 
 
 def kappa_from_coordinate(tau: ArrayLike, kappa0: float, kappa1: float) -> NDArray[np.float64]:
-    """Inverse of :func:`kappa_coordinate` (Newton's method; it is monotone)."""
+    """Inverse of :func:`kappa_coordinate` (Newton's method; it is odd and monotone)."""
     tau = np.asarray(tau, dtype=float)
+    sign, tau = np.sign(tau), np.abs(tau)
     kappa = np.minimum(kappa0 * np.sinh(tau), kappa1 * tau)
     for _ in range(60):
         step = (kappa_coordinate(kappa, kappa0, kappa1) - tau) / (
@@ -75,7 +78,7 @@ def kappa_from_coordinate(tau: ArrayLike, kappa0: float, kappa1: float) -> NDArr
         kappa = np.maximum(kappa - step, 0.0)
         if np.all(np.abs(step) <= 1e-15 * np.maximum(kappa, kappa0)):
             break
-    return kappa
+    return sign * kappa
 
 
 def mach_coordinate(mach: ArrayLike) -> NDArray[np.float64]:

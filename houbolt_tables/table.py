@@ -128,7 +128,7 @@ class KernelTable:
         }
         w = contents.tau_wake
         self._wake_axis = (float(w[0]), float(w[1] - w[0]), len(w))
-        self._n_max = int(contents.n[-1])
+        self._domain = json.loads(contents.attrs["domain"])
 
     @property
     def version(self) -> str:
@@ -143,14 +143,7 @@ class KernelTable:
     @property
     def domain(self) -> dict[str, tuple[float, float]]:
         """Bounds of each argument of :meth:`kbar`: |x|, |n|, kappa, mach."""
-        c = self._c
-        kappa = schema.kappa_from_coordinate(c.tau[[0, -1]], c.kappa0, c.kappa1)
-        return {
-            "x": (float(np.exp(c.u[0])), float(np.exp(c.u[-1]))),
-            "n": (0.0, float(self._n_max)),
-            "kappa": (float(kappa[0]), float(kappa[1])),
-            "mach": tuple(float(m) for m in schema.mach_from_coordinate(c.sigma[[0, -1]])),
-        }
+        return {k: (float(lo), float(hi)) for k, (lo, hi) in self._domain.items()}
 
     def _check_domain(self, name: str, values: NDArray, lo: float, hi: float) -> None:
         # The bounds come from stored nodes; allow their round-off.

@@ -1,18 +1,29 @@
 """The tabulated quantity: the kernel with its fast variations divided out.
 
 Upstream of the load (X < 0) the kernel is, for every strip, an acoustic phase
-times a smooth amplitude; downstream (X > 0) it is the wake term
-``exp(-i kappa X) C_n`` (eqs 59, 62b) minus a part of the same kind. Dividing
-the phase and the steady closed form out leaves ``T``, of order one and
-smooth in log|X|, kappa and M, which is what a table holds:
+times a smooth amplitude. Downstream (X > 0) it is that too near the load
+(for n != 0 the kernel is smooth through X = 0), while far behind it the wake
+term ``exp(-i kappa X) C_n`` (eqs 59, 62b) dominates and what is left after
+subtracting it is again phase times amplitude. Dividing the phase and a
+steady closed form out leaves ``T``, of order one and smooth in log|X|,
+kappa and M, which is what a table holds:
 
-    X < 0:  T = F exp(-i phi) / Fs
-    X > 0:  T = (exp(-i kappa X) C_n - F) exp(-i phi) / (Cs_n - Fs)
+    T = (F - w exp(-i kappa X) C_n) exp(-i phi) / S
 
-with ``phi = kappa M (M X - sqrt(X^2 + beta^2 n^2)) / beta^2`` (the retarded
-phase of eq 42 at the strip centre), ``Fs`` the steady kernel and ``Cs_n``
-the steady wake constant (:mod:`houbolt_tables.steady`), both positive
-nonzero divisors on their side.
+* ``phi = kappa M (M X - sqrt(X^2 + beta^2 n^2)) / beta^2``, the retarded
+  phase of eq 42 at the strip centre;
+* ``w`` = 0 upstream; downstream ``w = X^6 / (X^6 + (0.7 n)^6)`` for n != 0,
+  which hands over from the near form to the wake form where their
+  interpolation errors cross (measured, about X = 0.5 n to 0.9 n), and w = 1
+  on the load strip n = 0;
+* ``S = Fs`` upstream and ``(1 - w) Fs + w (Cs_n - Fs)`` downstream, with
+  ``Fs`` the steady kernel and ``Cs_n`` the steady wake constant
+  (:mod:`houbolt_tables.steady`): positive on both sides, the size of what
+  it divides.
+
+The functions take checked arrays (integer n >= 0) and accept -1 < M < 1, so
+that tables can pad their axes beyond M = 0; for kappa < 0 (the mirror image
+that pads the kappa axis), ``T(-kappa) = conj(T(kappa))``.
 """
 
 from __future__ import annotations
@@ -20,7 +31,11 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from houbolt_tables.steady import steady_kbar, steady_wake
+from houbolt_tables.steady import steady_wake, strip_average
+
+#: Downstream hand-over point from the near form to the wake form, in strips per n.
+HANDOVER = 0.7
+HANDOVER_POWER = 6
 
 
 def acoustic_phase(x: NDArray, n: NDArray, kappa: NDArray, mach: NDArray) -> NDArray:
@@ -29,21 +44,27 @@ def acoustic_phase(x: NDArray, n: NDArray, kappa: NDArray, mach: NDArray) -> NDA
     return kappa * mach * (mach * x - np.sqrt(x**2 + beta2 * n**2)) / beta2
 
 
+def wake_weight(x: NDArray, n: NDArray) -> NDArray:
+    """``w``: how much of the wake term is subtracted before tabulating."""
+    ratio = (HANDOVER * np.maximum(n, 1) / np.where(x > 0, x, 1.0)) ** HANDOVER_POWER
+    return np.where(x <= 0, 0.0, np.where(n == 0, 1.0, 1.0 / (1.0 + ratio)))
+
+
 def _parts(x, n, kappa, mach):
+    steady = strip_average(x, n, 1.0 - mach**2)
+    w = wake_weight(x, n)
+    scale = np.where(x < 0, steady, (1.0 - w) * steady + w * (steady_wake(n) - steady))
     rotate = np.exp(-1j * acoustic_phase(x, n, kappa, mach))
-    steady = steady_kbar(x, n, mach)
-    scale = np.where(x < 0, steady, steady_wake(n) - steady)
-    return rotate, scale, np.exp(-1j * kappa * x)
+    return w * np.exp(-1j * kappa * x), rotate, scale
 
 
 def encode(f, x, n, kappa, mach, wake) -> NDArray[np.complex128]:
     """``T`` from the kernel ``f`` and the wake constant ``wake`` = C_n(kappa)."""
-    rotate, scale, wake_phase = _parts(x, n, kappa, mach)
-    return np.where(x < 0, f, wake_phase * wake - f) * rotate / scale
+    wake_part, rotate, scale = _parts(x, n, kappa, mach)
+    return (f - wake_part * wake) * rotate / scale
 
 
 def decode(t, x, n, kappa, mach, wake) -> NDArray[np.complex128]:
     """The kernel F from ``T`` (inverse of :func:`encode`)."""
-    rotate, scale, wake_phase = _parts(x, n, kappa, mach)
-    rest = t * scale / rotate
-    return np.where(x < 0, rest, wake_phase * wake - rest)
+    wake_part, rotate, scale = _parts(x, n, kappa, mach)
+    return t * scale / rotate + wake_part * wake

@@ -28,7 +28,7 @@ from tqdm.auto import tqdm
 
 from houbolt_tables import __version__, schema, transform
 from houbolt_tables.table import KernelTable
-from tablegen.kernel import kbar, wake_constant
+from tablegen.kernel import kbar, kbar_row, wake_constant
 from tablegen.spec import TableSpec
 
 log = logging.getLogger(__name__)
@@ -45,13 +45,13 @@ def compute_chunk(spec: TableSpec, n: int, k_first: int) -> np.ndarray:
     kappas = spec.kappa[k_first : k_first + spec.kappa_block]
     x_abs = np.exp(spec.u)
     x = np.concatenate([-x_abs, x_abs])
-    out = np.empty((2, len(kappas), spec.mach_nodes, spec.x_nodes), dtype=complex)
+    out = np.empty((2, len(kappas), len(spec.sigma), len(spec.u)), dtype=complex)
     for i, kappa in enumerate(kappas):
         wake = wake_constant(n, kappa)
         for j, mach in enumerate(spec.mach):
-            f = kbar(x, n, kappa, mach)
+            f = kbar_row(x, n, kappa, mach)
             t = transform.encode(f, x, n, kappa, mach, wake)
-            out[:, i, j, :] = t.reshape(2, spec.x_nodes)
+            out[:, i, j, :] = t.reshape(2, len(spec.u))
     return out
 
 
@@ -140,11 +140,10 @@ def generate(
     path = Path(path)
     parts = path.with_name(path.name + ".parts")
     _open_cache(parts, spec)
-    chunk_shape = (2, spec.kappa_block, spec.mach_nodes, spec.x_nodes)
     values = np.empty(spec.shape, dtype=complex)
     missing = []
     for n, k in spec.chunks():
-        shape = (2, min(spec.kappa_block, spec.kappa_nodes - k), *chunk_shape[2:])
+        shape = (2, min(spec.kappa_block, spec.shape[2] - k), *spec.shape[3:])
         cached = _load_chunk(_chunk_path(parts, n, k), shape)
         if cached is None:
             missing.append((n, k))
@@ -171,6 +170,9 @@ def generate(
             for n, k, chunk in bar:
                 _save_atomic(_chunk_path(parts, n, k), chunk)
                 values[:, n, k : k + chunk.shape[1]] = chunk
+    # The pad below kappa = 0 mirrors the computed nodes: T(-kappa) = conj(T(kappa)).
+    pad = spec.pad
+    values[:, :, :pad] = np.conj(values[:, :, 2 * pad : pad : -1])
     contents = _assemble(spec, values)
     tmp = path.with_name(path.name + ".tmp")
     schema.write(tmp, contents)
@@ -186,7 +188,7 @@ def _assemble(spec: TableSpec, values: np.ndarray) -> schema.TableContents:
     """File contents from the chunk values, with the measured interpolation error."""
     tau_wake = spec.tau_wake
     kappa_wake = schema.kappa_from_coordinate(tau_wake, spec.kappa0, spec.kappa1)
-    wake = wake_constant(spec.n[:, None], kappa_wake[None, :])
+    wake = wake_constant(spec.n[:, None], np.abs(kappa_wake)[None, :])  # even in kappa
     attrs = {
         "table_version": spec.version,
         "spec": spec.to_json(),
@@ -198,6 +200,7 @@ def _assemble(spec: TableSpec, values: np.ndarray) -> schema.TableContents:
             },
             sort_keys=True,
         ),
+        "domain": json.dumps(spec.domain, sort_keys=True),
         "kappa0": spec.kappa0,
         "kappa1": spec.kappa1,
     }

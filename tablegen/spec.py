@@ -27,7 +27,8 @@ class TableSpec:
     x_min, x_max : float
         Range of |X| (strip widths).
     x_nodes : int
-        Nodes in log|X| on each side of the load.
+        Nodes in log|X| over [x_min, x_max] on each side of the load (plus
+        ``pad`` beyond each end).
     n_max : int
         Largest strip offset.
     kappa_max : float
@@ -41,7 +42,7 @@ class TableSpec:
     mach_nodes : int
         Nodes in sigma.
     order : int
-        Nodes per axis of the interpolation stencil (4: cubic).
+        Nodes per axis of the interpolation stencil (6: quintic).
     wake_oversampling : int
         The wake constant is stored on this many times more tau nodes.
     check_points : int
@@ -63,7 +64,7 @@ class TableSpec:
     kappa1: float = 0.5
     mach_max: float = 0.9
     mach_nodes: int = 18
-    order: int = 4
+    order: int = 6
     wake_oversampling: int = 8
     check_points: int = 2000
     kappa_block: int = 8
@@ -127,6 +128,16 @@ class TableSpec:
         return f"{self.name}-{self.version}.h5"
 
     # Nodes --------------------------------------------------------------
+    # Each axis has ``x_nodes`` (etc.) nodes over its domain plus ``pad``
+    # nodes beyond each end, so that every point inside has a centred stencil.
+
+    @property
+    def pad(self) -> int:
+        return self.order // 2 - 1
+
+    def _axis(self, lo: float, hi: float, count: int) -> np.ndarray:
+        step = (hi - lo) / (count - 1)
+        return lo + step * np.arange(-self.pad, count + self.pad)
 
     @property
     def n(self) -> np.ndarray:
@@ -134,35 +145,55 @@ class TableSpec:
 
     @property
     def u(self) -> np.ndarray:
-        return np.linspace(np.log(self.x_min), np.log(self.x_max), self.x_nodes)
+        return self._axis(np.log(self.x_min), np.log(self.x_max), self.x_nodes)
 
     @property
     def tau(self) -> np.ndarray:
-        top = schema.kappa_coordinate(self.kappa_max, self.kappa0, self.kappa1)
-        return np.linspace(0.0, float(top), self.kappa_nodes)
+        top = float(schema.kappa_coordinate(self.kappa_max, self.kappa0, self.kappa1))
+        return self._axis(0.0, top, self.kappa_nodes)
 
     @property
     def tau_wake(self) -> np.ndarray:
-        top = self.tau[-1]
-        return np.linspace(0.0, top, (self.kappa_nodes - 1) * self.wake_oversampling + 1)
+        top = float(schema.kappa_coordinate(self.kappa_max, self.kappa0, self.kappa1))
+        return self._axis(0.0, top, (self.kappa_nodes - 1) * self.wake_oversampling + 1)
 
     @property
     def sigma(self) -> np.ndarray:
-        return np.linspace(0.0, float(schema.mach_coordinate(self.mach_max)), self.mach_nodes)
+        return self._axis(0.0, float(schema.mach_coordinate(self.mach_max)), self.mach_nodes)
 
     @property
     def kappa(self) -> np.ndarray:
+        """kappa at the tau nodes (negative on the mirrored pad below 0)."""
         return schema.kappa_from_coordinate(self.tau, self.kappa0, self.kappa1)
 
     @property
     def mach(self) -> np.ndarray:
+        """M at the sigma nodes (negative on the pad below 0)."""
         return schema.mach_from_coordinate(self.sigma)
+
+    @property
+    def domain(self) -> dict[str, list[float]]:
+        """Bounds that lookups may use (the nodes extend beyond them)."""
+        return {
+            "x": [self.x_min, self.x_max],
+            "n": [0, self.n_max],
+            "kappa": [0.0, self.kappa_max],
+            "mach": [0.0, self.mach_max],
+        }
 
     @property
     def shape(self) -> tuple[int, ...]:
         """Shape of the tabulated array (side, n, tau, sigma, u)."""
-        return (2, self.n_max + 1, self.kappa_nodes, self.mach_nodes, self.x_nodes)
+        return (2, self.n_max + 1, len(self.tau), len(self.sigma), len(self.u))
 
     def chunks(self) -> list[tuple[int, int]]:
-        """Units of work: (n, first kappa index), each ``kappa_block`` kappa nodes."""
-        return [(int(n), k) for n in self.n for k in range(0, self.kappa_nodes, self.kappa_block)]
+        """Units of work: (n, first tau index) of ``kappa_block`` nodes with kappa >= 0.
+
+        The pad below kappa = 0 is not computed: ``T(-kappa) = conj(T(kappa))``.
+        """
+        first = self.pad
+        return [
+            (int(n), k)
+            for n in self.n
+            for k in range(first, len(self.tau), self.kappa_block)
+        ]

@@ -35,13 +35,18 @@ def stencil(
     q = (np.ravel(coord) - start) / step
     first = np.clip(np.floor(q).astype(np.intp) - (order // 2 - 1), 0, size - order)
     t = q - first
-    nodes = np.arange(order)
-    diff = t[:, None] - nodes
-    weights = np.empty((len(q), order))
-    for j in range(order):
-        others = np.delete(nodes, j)
-        weights[:, j] = np.prod(diff[:, others], axis=1) / np.prod(j - others)
-    return first, weights
+    # w_j = prod_{m != j} (t - m) / (j - m), from running products on each side.
+    factors = [t - m for m in range(order)]
+    left = [np.ones_like(t)]
+    right = [np.ones_like(t)]
+    for m in range(order - 1):
+        left.append(left[-1] * factors[m])
+        right.append(right[-1] * factors[order - 1 - m])
+    right.reverse()
+    weights = [
+        left[j] * right[j] / np.prod([j - m for m in range(order) if m != j]) for j in range(order)
+    ]
+    return first, np.stack(weights, axis=1)
 
 
 def tensor(
@@ -73,9 +78,11 @@ def tensor(
         offsets = (offsets[:, None] + stride * np.arange(weights.shape[1])).ravel()
     orders = [w.shape[1] for _, w in stencils]
     out = np.empty(len(base), dtype=complex)
-    # Blocks keep the gathered stencils (block x prod(orders) values) in cache.
+    # With a stencil over several axes, points in table order make the
+    # gathers sweep memory instead of jumping.
+    order = np.argsort(base) if len(offsets) > 8 else np.arange(len(base))
     for start in range(0, len(base), _BLOCK):
-        part = slice(start, start + _BLOCK)
+        part = order[start : start + _BLOCK]
         values = flat[base[part, None] + offsets].reshape(-1, *orders)
         # Contract the last axis (contiguous in the table) first.
         for _, weights in stencils[::-1]:

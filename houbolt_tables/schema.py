@@ -9,7 +9,7 @@ datasets (axes are HDF5 dimension scales, so xarray shows named dimensions)
     ``n`` (n,) int32              strip offsets 0 .. n_max
     ``u`` (u,) float64            log|X|, uniform nodes
     ``tau`` (tau,) float64        kappa coordinate ``asinh(kappa/kappa0) + kappa/kappa1``, uniform
-    ``sigma`` (sigma,) float64    Mach coordinate ``-log(1 - M)``, uniform
+    ``sigma`` (sigma,) float64    Mach coordinate ``atanh(M)``, uniform
     ``kappa`` (tau,), ``mach`` (sigma,), ``x_abs`` (u,): the physical node values
     ``t_real``, ``t_imag`` (side, n, tau, sigma, u) float32: ``T`` at the nodes
     ``tau_wake`` (tau_wake,) float64, ``wake`` (n, tau_wake) float64: ``C_n`` on a
@@ -82,13 +82,15 @@ def kappa_from_coordinate(tau: ArrayLike, kappa0: float, kappa1: float) -> NDArr
 
 
 def mach_coordinate(mach: ArrayLike) -> NDArray[np.float64]:
-    """``sigma = -log(1 - M)``: terms like 1/(1 - M) become exponentials in sigma."""
-    return -np.log1p(-np.asarray(mach, dtype=float))
+    """``sigma = atanh(M)``: terms like 1/(1 - M) and 1/(1 + M), both in the
+    kernel, become exponentials in sigma, so pad nodes below M = 0 are as
+    smooth as those near the top."""
+    return np.arctanh(np.asarray(mach, dtype=float))
 
 
 def mach_from_coordinate(sigma: ArrayLike) -> NDArray[np.float64]:
     """Inverse of :func:`mach_coordinate`."""
-    return -np.expm1(-np.asarray(sigma, dtype=float))
+    return np.tanh(np.asarray(sigma, dtype=float))
 
 
 def array_digest(values: NDArray) -> str:

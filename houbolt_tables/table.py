@@ -190,6 +190,7 @@ class KernelTable:
             # table to that (kappa, M) once, then along log|X| per point.
             plane = self._plane(tau[:1], sigma[:1])
             t = interp.tensor(plane, lead, [u_stencil])
+            wake = self._wake(tau[:1], np.arange(len(c.n)))[n]
         else:
             stencils = [
                 interp.stencil(tau, *self._axes["tau"], self._order["tau"]),
@@ -197,8 +198,15 @@ class KernelTable:
                 u_stencil,
             ]
             t = interp.tensor(c.values, lead, stencils)
-        wake = interp.tensor(c.wake, n, [interp.stencil(tau, *self._wake_axis, self._order["tau"])])
+            wake = self._wake(tau, n)
         return transform.decode(t, x, n, kappa, mach, wake).reshape(shape)
+
+    def _wake(self, tau: NDArray, n: NDArray) -> NDArray[np.float64]:
+        """C_n(kappa) at each (tau, n) pair (tau of length 1 broadcasts)."""
+        stencil = interp.stencil(tau, *self._wake_axis, self._order["tau"])
+        if len(tau) == 1:
+            stencil = (np.repeat(stencil[0], len(n)), np.repeat(stencil[1], len(n), axis=0))
+        return interp.tensor(self._c.wake, n, [stencil]).real
 
     def _plane(self, tau: NDArray, sigma: NDArray) -> NDArray[np.complex128]:
         """The table interpolated to one (kappa, M): shape (side, n, u)."""

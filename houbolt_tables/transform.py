@@ -12,7 +12,7 @@ kappa and M, which is what a table holds:
 
 * ``phi = kappa M (M X - sqrt(X^2 + beta^2 n^2)) / beta^2``, the retarded
   phase of eq 42 at the strip centre;
-* ``w`` = 0 upstream; downstream ``w = X^6 / (X^6 + (0.7 n)^6)`` for n != 0,
+* ``w`` = 0 upstream; downstream ``w = X^4 / (X^4 + (0.7 n)^4)`` for n != 0,
   which hands over from the near form to the wake form where their
   interpolation errors cross (measured, about X = 0.5 n to 0.9 n), and w = 1
   on the load strip n = 0;
@@ -35,7 +35,7 @@ from houbolt_tables.steady import steady_wake, strip_average
 
 #: Downstream hand-over point from the near form to the wake form, in strips per n.
 HANDOVER = 0.7
-HANDOVER_POWER = 6
+HANDOVER_POWER = 4
 
 
 def acoustic_phase(x: NDArray, n: NDArray, kappa: NDArray, mach: NDArray) -> NDArray:
@@ -46,7 +46,9 @@ def acoustic_phase(x: NDArray, n: NDArray, kappa: NDArray, mach: NDArray) -> NDA
 
 def wake_weight(x: NDArray, n: NDArray) -> NDArray:
     """``w``: how much of the wake term is subtracted before tabulating."""
-    ratio = (HANDOVER * np.maximum(n, 1) / np.where(x > 0, x, 1.0)) ** HANDOVER_POWER
+    # Capped so that the power cannot overflow (w is 0 to round-off there).
+    ratio = np.minimum(HANDOVER * np.maximum(n, 1) / np.where(x > 0, x, 1.0), 1e30)
+    ratio = ratio**HANDOVER_POWER
     return np.where(x <= 0, 0.0, np.where(n == 0, 1.0, 1.0 / (1.0 + ratio)))
 
 

@@ -18,7 +18,7 @@ class TableSpec:
     The tabulated quantity is :mod:`houbolt_tables.transform`'s ``T`` on
     uniform nodes of ``u = log|X|`` (both signs of X), the integer strip
     offsets ``0 .. n_max``, ``tau`` (kappa coordinate, see
-    :func:`houbolt_tables.schema.kappa_coordinate`) and ``sigma = -log(1 - M)``.
+    :func:`houbolt_tables.schema.kappa_coordinate`) and ``sigma = atanh(M)``.
 
     Attributes
     ----------
@@ -56,14 +56,14 @@ class TableSpec:
     version: str = "1.0.0"
     x_min: float = 0.05
     x_max: float = 64.0
-    x_nodes: int = 90
+    x_nodes: int = 62
     n_max: int = 64
     kappa_max: float = 2.0
-    kappa_nodes: int = 36
+    kappa_nodes: int = 54
     kappa0: float = 0.01
     kappa1: float = 0.5
     mach_max: float = 0.9
-    mach_nodes: int = 18
+    mach_nodes: int = 21
     order: int = 6
     wake_oversampling: int = 8
     check_points: int = 2000
@@ -192,8 +192,4 @@ class TableSpec:
         The pad below kappa = 0 is not computed: ``T(-kappa) = conj(T(kappa))``.
         """
         first = self.pad
-        return [
-            (int(n), k)
-            for n in self.n
-            for k in range(first, len(self.tau), self.kappa_block)
-        ]
+        return [(int(n), k) for n in self.n for k in range(first, len(self.tau), self.kappa_block)]

@@ -5,12 +5,7 @@ The runtime reads tables; it needs numpy and h5py only. The tables are made
 by the separate ``tablegen`` package.
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("houbolt-tables")
-except PackageNotFoundError:  # running from a checkout that was never installed
-    __version__ = "0+unknown"
+__version__ = "0.1.0"  # the one place the version is set (pyproject reads it)
 
 from houbolt_tables.schema import TableFormatError
 from houbolt_tables.table import KernelTable, TableNotFoundError, load_table

@@ -78,6 +78,13 @@ def _manifest(folder: Path) -> dict:
     return json.loads(path.read_text()) if path.is_file() else {"files": {}}
 
 
+def _data_digests(path: Path) -> str:
+    import h5py
+
+    with h5py.File(path, "r") as f:
+        return str(f.attrs["data_sha256"])
+
+
 def _cmd_build_shipped(args: argparse.Namespace) -> int:
     folder = Path(args.tables)
     build = folder / ".build"
@@ -98,12 +105,14 @@ def _cmd_build_shipped(args: argparse.Namespace) -> int:
             os.replace(built, target)
             log.info("%s: rebuilt, identical to the manifest (sha256 %s)", target, entry["sha256"])
         else:
+            same_data = target.is_file() and _data_digests(target) == _data_digests(built)
             log.error(
-                "%s: the rebuild differs from the manifest (sha256 %s, expected %s); "
+                "%s: the rebuild differs from the manifest (sha256 %s, expected %s)%s; "
                 "the new build is kept at %s and nothing was overwritten",
                 target,
                 entry["sha256"],
                 known["sha256"],
+                " in its metadata only (the data arrays are identical)" if same_data else "",
                 built,
             )
             status = 1

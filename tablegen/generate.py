@@ -239,10 +239,12 @@ def measure_error(table: KernelTable, spec: TableSpec, seed: int = 0) -> dict:
     """Interpolation error of ``table`` against the direct kernel at random points."""
     points = random_points(spec, spec.check_points, seed)
     metric = error_metric(table.kbar(*points), kbar(*points))
+    # Three digits: enough to state the accuracy, and the file's bytes do not
+    # follow round-off changes in the lookup code.
     return {
         "metric": "|F_table - F| / (|F| + 0.01)",
         "points": spec.check_points,
         "seed": seed,
-        "max": float(metric.max()),
-        "p99": float(np.quantile(metric, 0.99)),
+        "max": float(f"{metric.max():.3g}"),
+        "p99": float(f"{np.quantile(metric, 0.99):.3g}"),
     }

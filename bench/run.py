@@ -1,18 +1,21 @@
 """Benchmarks: table lookups, direct-kernel throughput, table build time.
 
-Run with ``make bench``; results go to ``bench/results.json``. Each figure is
-printed with a baseline measured in the same run, so the ratios mean the same
-on any machine:
+Run with ``make bench`` (a minute or two; ``--full`` adds the default table's
+build, a few minutes on 2 cores). Results go to ``bench/results.json``. Each
+figure comes with a baseline measured in the same run, so the ratios mean the
+same on any machine:
 
 * lookups: 1,000,000 random points with ``KernelTable.kbar`` (target <= 0.5 s),
-  against the direct kernel's time per point;
+  each with its own (x, n, kappa, M), and with one (kappa, M) shared by all
+  (as in a matrix); baseline: the direct kernel's time per random point;
 * direct kernel: random single points, and whole rows of one (n, kappa, M)
   (the generator's access pattern, which shares one quadrature per row);
-* build: ``TableSpec.ci()`` with 2 workers, and the default table when
-  ``--full`` is given (minutes).
+* build: ``TableSpec.ci()`` with 2 workers, and with ``--full`` the default
+  table (baseline: its chunk count times the time of one chunk, i.e. the
+  serial estimate).
 
 Uses the shipped default table when it is installed, otherwise a ci table
-built on the fly (then the lookup figure is for that table's size).
+built on the fly (then the lookup figures are for that table).
 """
 
 from __future__ import annotations
@@ -30,14 +33,57 @@ import numpy as np
 from houbolt_tables import load_table
 from houbolt_tables.table import TableNotFoundError, default_table_path
 from tablegen import TableSpec, generate
-from tablegen.generate import random_points
+from tablegen.generate import compute_chunk, random_points
 from tablegen.kernel import kbar
 
 
-def _timed(func, *args):
+def _timed(func, *args, **kwargs):
     start = time.perf_counter()
-    result = func(*args)
+    result = func(*args, **kwargs)
     return time.perf_counter() - start, result
+
+
+def _lookups(table, spec: TableSpec) -> dict:
+    points = random_points(spec, 1_000_000, seed=1)
+    random, _ = _timed(table.kbar, *points)
+    kappa, mach = 0.5 * spec.kappa_max, 0.5 * spec.mach_max
+    shared, _ = _timed(table.kbar, points[0], points[1], kappa, mach)
+    direct, _ = _timed(kbar, *(p[:300] for p in points))
+    per_point = direct / 300
+    return {
+        "points": 1_000_000,
+        "target_seconds": 0.5,
+        "random_seconds": random,
+        "shared_kappa_mach_seconds": shared,
+        "random_speedup_over_direct": per_point * 1e6 / random,
+        "shared_speedup_over_direct": per_point * 1e6 / shared,
+    }
+
+
+def _direct(spec: TableSpec) -> dict:
+    points = random_points(spec, 300, seed=2)
+    single, _ = _timed(kbar, *points)
+    x = np.concatenate([-np.exp(spec.u), np.exp(spec.u)])
+    row, _ = _timed(kbar, x, 1, 0.7, 0.5)
+    return {
+        "random_points_per_second": 300 / single,
+        "row_points_per_second": len(x) / row,
+        "row_over_random": (len(x) / row) / (300 / single),
+    }
+
+
+def _build(spec: TableSpec, folder: Path, jobs: int) -> tuple[dict, Path]:
+    one_chunk, _ = _timed(compute_chunk, spec, spec.n_max // 2, spec.pad)
+    seconds, path = _timed(generate, spec, folder / spec.filename, jobs, "loky", progress=False)
+    serial = one_chunk * len(spec.chunks())
+    figures = {
+        "seconds": seconds,
+        "jobs": jobs,
+        "serial_estimate_seconds": serial,
+        "speedup_over_serial": serial / seconds,
+        "bytes": path.stat().st_size,
+    }
+    return figures, path
 
 
 def main() -> None:
@@ -45,7 +91,7 @@ def main() -> None:
     parser.add_argument("--full", action="store_true", help="also time the default table build")
     parser.add_argument("--out", default=str(Path(__file__).with_name("results.json")))
     args = parser.parse_args()
-    results = {
+    results: dict = {
         "machine": {
             "cpus": os.cpu_count(),
             "python": platform.python_version(),
@@ -53,41 +99,16 @@ def main() -> None:
         }
     }
     with tempfile.TemporaryDirectory() as tmp:
-        build_ci, path_ci = _timed(
-            generate, TableSpec.ci(), Path(tmp) / "ci.h5", 2, "loky", progress=False
-        )
-        results["build_ci_seconds"] = build_ci
+        results["build_ci"], path_ci = _build(TableSpec.ci(), Path(tmp), 2)
+        if args.full:
+            results["build_default"], _ = _build(TableSpec.default(), Path(tmp), -1)
         try:
             table, which = load_table(default_table_path()), "default"
         except TableNotFoundError:
             table, which = load_table(path_ci), "ci"
         spec = TableSpec.from_json(table.attrs["spec"])
-
-        points = random_points(spec, 1_000_000, seed=1)
-        lookup, _ = _timed(table.kbar, *points)
-        sample = tuple(p[:300] for p in points)
-        direct, _ = _timed(kbar, *sample)
-        per_point = direct / 300
-        results["lookup"] = {
-            "table": which,
-            "points": 1_000_000,
-            "seconds": lookup,
-            "target_seconds": 0.5,
-            "speedup_over_direct": per_point * 1e6 / lookup,
-        }
-        x = np.concatenate([-np.exp(spec.u), np.exp(spec.u)])
-        row, _ = _timed(kbar, x, 1, 0.7, 0.5)
-        results["direct_kernel"] = {
-            "random_points_per_second": 1 / per_point,
-            "row_points_per_second": len(x) / row,
-            "row_over_random": (len(x) / row) * per_point,
-        }
-        if args.full:
-            seconds, path = _timed(
-                generate, TableSpec.default(), Path(tmp) / "default.h5", -1, "loky", progress=False
-            )
-            results["build_default_seconds"] = seconds
-            results["build_default_bytes"] = path.stat().st_size
+        results["lookup"] = {"table": which, **_lookups(table, spec)}
+        results["direct_kernel"] = _direct(spec)
     Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
     print(json.dumps(results, indent=2))
 

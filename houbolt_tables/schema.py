@@ -19,19 +19,26 @@ root attributes
     ``format`` (``FORMAT_NAME``), ``format_version`` (semver), ``table_version``,
     ``conventions``, ``spec`` (JSON of the generating spec), ``package_version``,
     ``interpolation`` (JSON: scheme and order the reader must use), ``transform``
-    (name of the tabulated quantity), ``kappa0``, ``kappa1``,
+    (name of the tabulated quantity), ``kappa_coordinate`` and
+    ``mach_coordinate`` (the axis maps, by formula), ``kappa0``, ``kappa1``,
     ``interpolation_error`` (JSON: measured against the direct kernel),
     ``domain`` (JSON: bounds of |x|, |n|, kappa, mach that lookups may use; the
     nodes extend beyond them so that every stencil inside is centred),
-    ``data_sha256`` (JSON: SHA-256 of each data array's little-endian bytes).
+    ``data_sha256`` (JSON: SHA-256 of each data array's little-endian bytes),
+    ``attrs_sha256`` (SHA-256 of all other attributes as canonical JSON).
 
-The reader refuses a file whose format major version differs from its own.
+Strings are stored as fixed-length attributes and object headers in HDF5's
+1.10 format (which checksums them), so damage is detected, not followed.
+
+The reader refuses a file whose format major version, tabulated quantity or
+axis maps differ from its own.
 """
 
 from __future__ import annotations
 
 import hashlib
 import json
+import re
 from dataclasses import dataclass
 from typing import Any
 
@@ -41,6 +48,8 @@ from numpy.typing import ArrayLike, NDArray
 FORMAT_NAME = "houbolt-kbar-table"
 FORMAT_VERSION = "1.0.0"
 TRANSFORM = "phase-steady-wake-handover-v1"
+KAPPA_COORDINATE = "asinh(kappa/kappa0) + kappa/kappa1"
+MACH_COORDINATE = "atanh(M)"
 CONVENTIONS = (
     "F = rho U lambda^2 Kbar (complex, time factor exp(+i omega t)); "
     "X = (x_downwash - x_load)/lambda, downstream positive; n = receiving minus loaded strip; "
@@ -53,6 +62,25 @@ DATA = ("t_real", "t_imag")
 WAKE_AXIS = "tau_wake"
 WAKE = "wake"
 CHECKED = (*AXES, *AUX_AXES, *DATA, WAKE_AXIS, WAKE)
+ATTRS_DIGEST = "attrs_sha256"
+REQUIRED_ATTRS = (
+    "format",
+    "format_version",
+    "table_version",
+    "transform",
+    "kappa_coordinate",
+    "mach_coordinate",
+    "conventions",
+    "spec",
+    "package_version",
+    "interpolation",
+    "interpolation_error",
+    "domain",
+    "kappa0",
+    "kappa1",
+    "data_sha256",
+    ATTRS_DIGEST,
+)
 
 
 class TableFormatError(ValueError):
@@ -142,17 +170,24 @@ def write(path, contents: TableContents) -> None:
     """Write ``contents`` to ``path`` (the caller makes the write atomic).
 
     No timestamps are stored, so the same contents give the same bytes.
+    Object headers are of HDF5's 1.10 format, which checksums them, and
+    string attributes are fixed-length (no heap to follow).
     """
     import h5py
 
     arrays = contents.arrays()
     attrs = dict(contents.attrs)
-    attrs["format"] = FORMAT_NAME
-    attrs["format_version"] = FORMAT_VERSION
-    attrs["transform"] = TRANSFORM
-    attrs["conventions"] = CONVENTIONS
-    attrs["data_sha256"] = json.dumps({k: array_digest(arrays[k]) for k in CHECKED})
-    with h5py.File(path, "w", libver=("earliest", "v110"), track_order=True) as f:
+    attrs.update(
+        format=FORMAT_NAME,
+        format_version=FORMAT_VERSION,
+        transform=TRANSFORM,
+        kappa_coordinate=KAPPA_COORDINATE,
+        mach_coordinate=MACH_COORDINATE,
+        conventions=CONVENTIONS,
+        data_sha256=json.dumps({k: array_digest(arrays[k]) for k in CHECKED}, sort_keys=True),
+    )
+    attrs[ATTRS_DIGEST] = attrs_digest(attrs)
+    with h5py.File(path, "w", libver=("v110", "v110"), track_order=True) as f:
         for name in (*AXES, *AUX_AXES, WAKE_AXIS):
             f.create_dataset(name, data=arrays[name], track_times=False)
         for name in (*AXES, WAKE_AXIS):
@@ -176,11 +211,14 @@ def write(path, contents: TableContents) -> None:
         for aux, axis in AUX_AXES.items():
             f[aux].dims[0].attach_scale(f[axis])
         for key in sorted(attrs):
-            f.attrs[key] = attrs[key]
+            value = attrs[key]
+            f.attrs[key] = np.bytes_(value.encode()) if isinstance(value, str) else value
 
 
-def _major(version: str) -> int:
-    return int(str(version).split(".")[0])
+def attrs_digest(attrs: dict[str, Any]) -> str:
+    """SHA-256 of the attributes (all but the digest itself) as canonical JSON."""
+    payload = {k: v for k, v in attrs.items() if k != ATTRS_DIGEST}
+    return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
 
 
 def read(path) -> TableContents:
@@ -190,7 +228,8 @@ def read(path) -> TableContents:
     ------
     TableFormatError
         If the file is not HDF5, not a table, of another format major
-        version, incomplete, or if any array fails its checksum.
+        version or tabulated quantity, incomplete, or if its attributes or
+        any array fail their checksums.
     FileNotFoundError
         If there is no file at ``path``.
     """
@@ -200,22 +239,19 @@ def read(path) -> TableContents:
         f = h5py.File(path, "r")
     except FileNotFoundError:
         raise
-    except OSError as exc:
+    except Exception as exc:  # h5py raises OSError, and others on damaged superblocks
         raise TableFormatError(f"{path}: not a readable HDF5 file ({exc})") from exc
-    with f:
-        if f.attrs.get("format") != FORMAT_NAME:
-            raise TableFormatError(f"{path}: not a houbolt-tables kernel table (no format tag)")
-        version = str(f.attrs.get("format_version", "?"))
-        if _major(version) != _major(FORMAT_VERSION):
-            raise TableFormatError(
-                f"{path}: table format version {version} cannot be read by this reader "
-                f"(format version {FORMAT_VERSION}); rebuild the table or use a matching package"
-            )
-        try:
+    try:
+        with f:
+            attrs = read_attrs(f)
+            _check_attrs(path, attrs)
             arrays = {name: f[name][()] for name in CHECKED}
-            attrs = {key: _plain(f.attrs[key]) for key in f.attrs}
-        except (KeyError, OSError) as exc:
-            raise TableFormatError(f"{path}: damaged or incomplete table ({exc})") from exc
+    except TableFormatError:
+        raise
+    except Exception as exc:  # whatever a damaged file makes h5py raise
+        raise TableFormatError(
+            f"{path}: damaged or incomplete table ({type(exc).__name__}: {exc})"
+        ) from exc
     digests = json.loads(attrs["data_sha256"])
     for name in CHECKED:
         if digests.get(name) != array_digest(arrays[name]):
@@ -230,6 +266,39 @@ def read(path) -> TableContents:
         wake=arrays[WAKE],
         attrs=attrs,
     )
+
+
+def _check_attrs(path, attrs: dict[str, Any]) -> None:
+    """Refuse foreign, damaged, other-version or other-quantity attributes."""
+    if attrs.get("format") != FORMAT_NAME:
+        raise TableFormatError(f"{path}: not a houbolt-tables kernel table (no format tag)")
+    version = str(attrs.get("format_version", "?"))
+    match = re.fullmatch(r"(\d+)\.(\d+)\.(\d+)", version)
+    if match is None or int(match.group(1)) != int(FORMAT_VERSION.split(".")[0]):
+        raise TableFormatError(
+            f"{path}: table format version {version} cannot be read by this reader "
+            f"(format version {FORMAT_VERSION}); rebuild the table or use a matching package"
+        )
+    missing = sorted(set(REQUIRED_ATTRS) - set(attrs))
+    if missing:
+        raise TableFormatError(f"{path}: damaged or incomplete table (no attribute {missing})")
+    if attrs[ATTRS_DIGEST] != attrs_digest(attrs):
+        raise TableFormatError(f"{path}: checksum mismatch in the file's attributes")
+    expected = {
+        "transform": TRANSFORM,
+        "kappa_coordinate": KAPPA_COORDINATE,
+        "mach_coordinate": MACH_COORDINATE,
+    }
+    for key, value in expected.items():
+        if attrs[key] != value:
+            raise TableFormatError(
+                f"{path}: the table's {key} is {attrs[key]!r}; this reader knows {value!r}"
+            )
+
+
+def read_attrs(obj) -> dict[str, Any]:
+    """The attributes of an h5py object as plain Python values (str, float, int)."""
+    return {key: _plain(obj.attrs[key]) for key in obj.attrs}
 
 
 def _plain(value: Any) -> Any:

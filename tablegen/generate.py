@@ -64,21 +64,35 @@ def _chunk_path(parts: Path, n: int, k_first: int) -> Path:
 
 
 def _save_atomic(path: Path, array: np.ndarray) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as f:
-        np.save(f, array)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    """Save a chunk and, beside it, its checksum (written last: a chunk
+    without a valid checksum file counts as missing)."""
+    for target, write in (
+        (path, lambda f: np.save(f, array)),
+        (_digest_path(path), lambda f: f.write(schema.array_digest(array).encode())),
+    ):
+        tmp = target.with_name(target.name + ".tmp")
+        with open(tmp, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, target)
+
+
+def _digest_path(path: Path) -> Path:
+    return path.with_name(path.name + ".sha256")
 
 
 def _load_chunk(path: Path, shape: tuple[int, ...]) -> np.ndarray | None:
-    """A cached chunk, or None if it is missing or unreadable (then recomputed)."""
+    """A cached chunk, or None if it is missing, unreadable or fails its
+    checksum (then it is recomputed)."""
     try:
         array = np.load(path)
+        digest = _digest_path(path).read_text()
     except (OSError, ValueError, EOFError):
         return None
-    return array if array.shape == shape and array.dtype == complex else None
+    if array.shape != shape or array.dtype != complex or schema.array_digest(array) != digest:
+        return None
+    return array
 
 
 def _open_cache(parts: Path, spec: TableSpec) -> None:

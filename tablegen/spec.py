@@ -70,6 +70,15 @@ class TableSpec:
     kappa_block: int = 8
 
     def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            kind = {"str": str, "int": int, "float": (int, float)}[f.type]
+            if not isinstance(value, kind) or isinstance(value, bool):
+                raise ValueError(f"TableSpec.{f.name} must be {f.type}, got {value!r}")
+        if self.order < 2 or self.order % 2:
+            raise ValueError(f"order must be even and >= 2 (a centred stencil), got {self.order}")
+        if self.check_points < 1 or self.wake_oversampling < 1:
+            raise ValueError("check_points and wake_oversampling must be >= 1")
         if not 0 < self.x_min < self.x_max:
             raise ValueError(f"need 0 < x_min < x_max, got {self.x_min}, {self.x_max}")
         if not 0 <= self.mach_max < 1:
@@ -100,7 +109,6 @@ class TableSpec:
             kappa_nodes=12,
             mach_max=0.6,
             mach_nodes=8,
-            check_points=200,
             kappa_block=4,
         )
 

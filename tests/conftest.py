@@ -1,0 +1,46 @@
+"""Shared fixtures: one small table (``TableSpec.ci()``), built once per test session."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+from houbolt_tables import KernelTable, load_table
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+@pytest.fixture(scope="session")
+def repo_env() -> dict[str, str]:
+    """Environment for child processes (subprocesses, Dask workers) that import this
+    checkout's packages, installed or not."""
+    paths = [str(REPO), *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]
+    return {**os.environ, "PYTHONPATH": os.pathsep.join(paths)}
+
+
+@pytest.fixture(scope="session")
+def ci_spec():
+    """The spec of the session's table."""
+    from tablegen.spec import TableSpec
+
+    return TableSpec.ci()
+
+
+@pytest.fixture(scope="session")
+def ci_table_path(tmp_path_factory, ci_spec) -> Path:
+    """``TableSpec.ci()`` built once (loky, 2 workers) into a session temporary folder.
+
+    Tests must not modify this file: copy it first (see ``table_copy`` in the tests).
+    """
+    from tablegen.generate import generate
+
+    path = tmp_path_factory.mktemp("ci_table") / ci_spec.filename
+    return generate(ci_spec, path, n_jobs=2, progress=False)
+
+
+@pytest.fixture(scope="session")
+def ci_table(ci_table_path) -> KernelTable:
+    """The session's table, loaded."""
+    return load_table(ci_table_path)

@@ -26,9 +26,9 @@ lint: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
 
-## bench: speed and size benchmarks, written to bench/results.json
+## bench: speed and size benchmarks (a few minutes), written to bench/results.json
 bench: $(STAMP)
-	$(PY) bench/run.py
+	$(PY) bench/run.py --full
 
 clean-venv:
 	rm -rf $(VENV)

@@ -11,8 +11,8 @@ same on any machine:
 * direct kernel: random single points, and whole rows of one (n, kappa, M)
   (the generator's access pattern, which shares one quadrature per row);
 * build: ``TableSpec.ci()`` with 2 workers, and with ``--full`` the default
-  table (baseline: its chunk count times the time of one chunk, i.e. the
-  serial estimate).
+  table with all cores (baseline: the serial time, estimated from about eight
+  chunks spread over the table; the build adds the final error check).
 
 Uses the shipped default table when it is installed, otherwise a ci table
 built on the fly (then the lookup figures are for that table).
@@ -73,9 +73,11 @@ def _direct(spec: TableSpec) -> dict:
 
 
 def _build(spec: TableSpec, folder: Path, jobs: int) -> tuple[dict, Path]:
-    one_chunk, _ = _timed(compute_chunk, spec, spec.n_max // 2, spec.pad)
+    chunks = spec.chunks()
+    sample = chunks[:: max(1, len(chunks) // 8)]
+    sampled, _ = _timed(lambda: [compute_chunk(spec, n, k) for n, k in sample])
     seconds, path = _timed(generate, spec, folder / spec.filename, jobs, "loky", progress=False)
-    serial = one_chunk * len(spec.chunks())
+    serial = sampled / len(sample) * len(chunks)
     figures = {
         "seconds": seconds,
         "jobs": jobs,

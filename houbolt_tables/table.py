@@ -146,7 +146,10 @@ class KernelTable:
         return {k: (float(lo), float(hi)) for k, (lo, hi) in self._domain.items()}
 
     def _check_domain(self, name: str, values: NDArray, lo: float, hi: float) -> None:
-        if values.size and (values.min() < lo or values.max() > hi):
+        # Node values computed through the axis maps (exp(u), tanh(sigma), ...)
+        # miss the bounds by a few ulps; the pad nodes beyond the edges cover that.
+        slack = 1e-12 * max(abs(lo), abs(hi), 1.0)
+        if values.size and (values.min() < lo - slack or values.max() > hi + slack):
             raise ValueError(
                 f"{name} outside the table's domain [{lo:g}, {hi:g}] "
                 f"(got range [{values.min():g}, {values.max():g}]); "

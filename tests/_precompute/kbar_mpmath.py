@@ -86,12 +86,18 @@ some ten digits better).
   ~6 digits here (it gave relerr_est 6e-25).
 * Small ``kappa |X|`` (``kappa = 0.05``, ``|X| = 0.01``): the exponential cut-off of the ray
   integral moves out to ``t ~ 1/(kappa |X|)``; the rule just takes more nodes.
+* Small ``kappa`` (``1e-4`` to ``1e-2``): the ray's exponential decay ``e^{-k t}`` is slow,
+  but the integrand also falls off as ``t^-3`` (``(1 + u^2)^(-3/2)``), which sets where the
+  rule stops; no special handling (relerr_est 5e-31 or less; the strip values at
+  ``(0.01, 32, 1e-4, 0.95)`` and ``(1.0, 8, 1e-3, 0.95)`` agree with an independent
+  eq. 42 evaluation to the 16 digits it gives).
 * Cross-check: the vertical upstream contour of the eq. 42 route passes ``xi = +-i beta r``
   at distance 1, so its quadrature is split at ``s = beta r`` (without that split it was
   wrong by 6e-3 at ``Y = 128``).
 
-Runtime: about 6 minutes (370 s measured) on the 2-core development machine, 2 worker
-processes, both precisions and all cross-checks; the eq. 42 strip checks take about half.
+Runtime: about 6 minutes (350 s measured, 47 points) on the 2-core development machine,
+2 worker processes, both precisions and all cross-checks; the eq. 42 strip checks take about
+half.
 
 Run ``python tests/_precompute/kbar_mpmath.py`` from the repository root; it overwrites
 ``tests/data/kbar_mpmath.csv`` and prints a summary.  Needs only mpmath.
@@ -155,6 +161,13 @@ POINTS = [
     (1.5, 30, 2.0, 0.0),
     (-1.5, 5, 0.05, 0.95),
     (-0.3, 2, 4.0, 0.95),
+    # small kappa: the complex ray's slow exponential decay
+    (0.01, 32, 1e-4, 0.95),
+    (1.0, 8, 1e-3, 0.95),
+    (-1.469, 0, 1e-3, 0.0),
+    (1.469, 0, 1e-3, 0.0),
+    (0.3, 3, 1e-2, 0.5),
+    (-20.0, 1, 3e-3, 0.8),
     # symmetry in n
     (0.3, 3, 1.0, 0.6),
     (0.3, -3, 1.0, 0.6),

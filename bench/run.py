@@ -11,8 +11,8 @@ same on any machine:
 * direct kernel: random single points, and whole rows of one (n, kappa, M)
   (the generator's access pattern, which shares one quadrature per row);
 * build: ``TableSpec.ci()`` with 2 workers, and with ``--full`` the default
-  table with all cores (baseline: the serial time, estimated from about eight
-  chunks spread over the table; the build adds the final error check).
+  table with all cores (baseline: the serial time, estimated from twelve
+  chunks drawn over the table; the build adds the final error check).
 
 Uses the shipped default table when it is installed, otherwise a ci table
 built on the fly (then the lookup figures are for that table).
@@ -74,7 +74,8 @@ def _direct(spec: TableSpec) -> dict:
 
 def _build(spec: TableSpec, folder: Path, jobs: int) -> tuple[dict, Path]:
     chunks = spec.chunks()
-    sample = chunks[:: max(1, len(chunks) // 8)]
+    rng = np.random.default_rng(0)  # a fixed sample over every n and kappa block
+    sample = [chunks[i] for i in rng.choice(len(chunks), min(12, len(chunks)), replace=False)]
     sampled, _ = _timed(lambda: [compute_chunk(spec, n, k) for n, k in sample])
     seconds, path = _timed(generate, spec, folder / spec.filename, jobs, "loky", progress=False)
     serial = sampled / len(sample) * len(chunks)

@@ -7,7 +7,18 @@ by the separate ``tablegen`` package.
 
 __version__ = "0.1.0"  # the one place the version is set (pyproject reads it)
 
+from houbolt_tables.geometry import BoxGrid, Planform
+from houbolt_tables.matrix import normalwash_matrix
 from houbolt_tables.schema import TableFormatError
 from houbolt_tables.table import KernelTable, TableNotFoundError, load_table
 
-__all__ = ["KernelTable", "TableFormatError", "TableNotFoundError", "__version__", "load_table"]
+__all__ = [
+    "BoxGrid",
+    "KernelTable",
+    "Planform",
+    "TableFormatError",
+    "TableNotFoundError",
+    "__version__",
+    "load_table",
+    "normalwash_matrix",
+]

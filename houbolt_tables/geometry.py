@@ -1,0 +1,241 @@
+"""Wing layouts: planforms and their box grids (report Section III, Scheme I; Figure 13(c)).
+
+A planform is cut into spanwise strips of equal width lambda and each strip
+chordwise into boxes. Every box carries a concentrated load at its 1/4 chord
+and a downwash point at its 3/4 chord, both on the strip centre line (eqs
+25-27). Tapered and swept wings give sheared boxes: box edges follow lines of
+constant fraction of the local chord.
+
+Coordinates: root of the planform at y = 0, leading edge of the root at
+x = 0, x downstream, y to starboard. Strip ``k`` (an integer, negative on the
+port side) has its centre at ``y = (k + 1/2) lambda``, so the strip offset of
+two boxes is the difference of their strip indices, and the mirror image of
+strip ``k`` is strip ``-k - 1``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = ["BoxGrid", "Planform"]
+
+MAX_SWEEP_DEG = 80.0
+
+
+@dataclass(frozen=True)
+class BoxGrid:
+    """Boxes of one or several coplanar surfaces, strip by strip, leading to trailing edge.
+
+    Attributes
+    ----------
+    load_points : ndarray, shape (N, 2)
+        (x, y) of each box's load point: 1/4 of its chord, strip centre.
+    downwash_points : ndarray, shape (N, 2)
+        (x, y) of each box's downwash point: 3/4 of its chord, strip centre.
+    areas : ndarray, shape (N,)
+        Box areas.
+    chords : ndarray, shape (N,)
+        Box chordwise lengths (eps).
+    strip : ndarray of int, shape (N,)
+        Strip index k, centre at ``y = (k + 1/2) strip_width``.
+    strip_width : float
+        lambda, the common width of all strips.
+    symmetric : bool
+        Only the starboard half is held; matrices add (or, antisymmetric,
+        subtract) the mirror images of the loads.
+    two_dimensional : bool
+        An infinite-span airfoil (per unit span).
+    """
+
+    load_points: NDArray[np.float64]
+    downwash_points: NDArray[np.float64]
+    areas: NDArray[np.float64]
+    chords: NDArray[np.float64]
+    strip: NDArray[np.int64]
+    strip_width: float
+    symmetric: bool = False
+    two_dimensional: bool = False
+
+    @property
+    def size(self) -> int:
+        """Number of boxes N."""
+        return len(self.areas)
+
+    def translated(self, dx: float) -> BoxGrid:
+        """The same grid moved downstream by ``dx`` (to place a tail behind a wing)."""
+        shift = np.array([dx, 0.0])
+        return replace(
+            self, load_points=self.load_points + shift, downwash_points=self.downwash_points + shift
+        )
+
+    @classmethod
+    def combine(cls, grids: Sequence[BoxGrid]) -> BoxGrid:
+        """Several coplanar surfaces (a wing and a coplanar tail, say) in one grid.
+
+        Raises
+        ------
+        ValueError
+            If the grids differ in strip width, symmetry or dimension: the
+            strip-averaged kernel needs one strip lattice for all surfaces
+            (non-planar surfaces and unequal strips are not supported).
+        """
+        if not grids:
+            raise ValueError("combine needs at least one grid")
+        first = grids[0]
+        for g in grids[1:]:
+            if not np.isclose(g.strip_width, first.strip_width, rtol=1e-12, atol=0.0):
+                raise ValueError(
+                    f"surfaces must share one strip width to be combined: {first.strip_width:g} "
+                    f"and {g.strip_width:g}; choose spanwise counts that make the strip "
+                    "widths equal (unequal strips are not supported)"
+                )
+            if g.symmetric != first.symmetric or g.two_dimensional != first.two_dimensional:
+                raise ValueError("surfaces to combine must all be full-span or all symmetric")
+        return cls(
+            load_points=np.concatenate([g.load_points for g in grids]),
+            downwash_points=np.concatenate([g.downwash_points for g in grids]),
+            areas=np.concatenate([g.areas for g in grids]),
+            chords=np.concatenate([g.chords for g in grids]),
+            strip=np.concatenate([g.strip for g in grids]),
+            strip_width=first.strip_width,
+            symmetric=first.symmetric,
+        )
+
+
+def _divisions(chordwise: int, chord_divisions: Sequence[float] | None) -> NDArray[np.float64]:
+    """Box edges as fractions of the local chord, 0 = leading edge, 1 = trailing edge."""
+    if chord_divisions is None:
+        if not isinstance(chordwise, int | np.integer) or chordwise < 1:
+            raise ValueError(f"chordwise must be a whole number >= 1, got {chordwise!r}")
+        return np.linspace(0.0, 1.0, chordwise + 1)
+    edges = np.asarray(chord_divisions, dtype=float)
+    if (
+        edges.ndim != 1
+        or len(edges) < 2
+        or edges[0] != 0.0
+        or edges[-1] != 1.0
+        or np.any(np.diff(edges) <= 0)
+    ):
+        raise ValueError(
+            "chord_divisions must be increasing fractions of the local chord from 0 "
+            f"(leading edge) to 1 (trailing edge), got {list(edges)}"
+        )
+    if chordwise != len(edges) - 1:
+        raise ValueError(
+            f"chordwise = {chordwise} but chord_divisions define {len(edges) - 1} boxes"
+        )
+    return edges
+
+
+@dataclass(frozen=True)
+class Planform:
+    """A trapezoidal wing half: root at y = 0, leading edge of the root at x = 0.
+
+    Attributes
+    ----------
+    root_chord, tip_chord : float
+        Chords at y = 0 and y = semispan (same length unit throughout).
+    semispan : float
+        Span of one half.
+    sweep_le_deg : float
+        Leading-edge sweep in degrees (positive aft), within +-80.
+    """
+
+    root_chord: float
+    tip_chord: float
+    semispan: float
+    sweep_le_deg: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("root_chord", "tip_chord", "semispan", "sweep_le_deg"):
+            value = getattr(self, name)
+            if not np.isfinite(value):
+                raise ValueError(f"{name} must be finite, got {value!r}")
+        if self.root_chord <= 0 or self.tip_chord <= 0:
+            raise ValueError(
+                f"chords must be positive, got root {self.root_chord:g}, tip {self.tip_chord:g}"
+            )
+        if self.semispan <= 0:
+            raise ValueError(f"semispan must be positive, got {self.semispan:g}")
+        if abs(self.sweep_le_deg) > MAX_SWEEP_DEG:
+            raise ValueError(
+                f"leading-edge sweep {self.sweep_le_deg:g} deg is beyond +-{MAX_SWEEP_DEG:g} deg"
+            )
+
+    @classmethod
+    def rectangle(cls, chord: float, semispan: float) -> Planform:
+        """An unswept rectangular wing half."""
+        return cls(chord, chord, semispan)
+
+    @classmethod
+    def trapezoid(
+        cls, root_chord: float, tip_chord: float, semispan: float, sweep_le_deg: float = 0.0
+    ) -> Planform:
+        """A tapered, optionally swept, wing half."""
+        return cls(root_chord, tip_chord, semispan, sweep_le_deg)
+
+    @property
+    def area(self) -> float:
+        """Area of one half."""
+        return 0.5 * (self.root_chord + self.tip_chord) * self.semispan
+
+    def leading_edge(self, y: NDArray) -> NDArray:
+        """x of the leading edge at span station |y|."""
+        return np.tan(np.radians(self.sweep_le_deg)) * np.abs(y)
+
+    def chord(self, y: NDArray) -> NDArray:
+        """Local chord at span station |y|."""
+        return self.root_chord + (self.tip_chord - self.root_chord) * np.abs(y) / self.semispan
+
+    def grid(
+        self,
+        chordwise: int,
+        spanwise: int,
+        *,
+        symmetric: bool = False,
+        chord_divisions: Sequence[float] | None = None,
+    ) -> BoxGrid:
+        """Cut the planform into boxes.
+
+        Parameters
+        ----------
+        chordwise : int
+            Boxes per strip (equal fractions of the local chord unless
+            ``chord_divisions`` is given).
+        spanwise : int
+            Equal-width strips over the semispan (per half).
+        symmetric : bool
+            False: the full span (the half mirrored about y = 0, 2 spanwise
+            strips in all). True: the starboard half with a symmetry plane.
+        chord_divisions : sequence of float, optional
+            Box edges as fractions of the local chord, from 0 to 1.
+
+        Returns
+        -------
+        BoxGrid
+        """
+        edges = _divisions(chordwise, chord_divisions)
+        if not isinstance(spanwise, int | np.integer) or spanwise < 1:
+            raise ValueError(f"spanwise must be a whole number >= 1, got {spanwise!r}")
+        width = self.semispan / spanwise
+        strips = np.arange(0 if symmetric else -spanwise, spanwise)
+        y = (strips + 0.5) * width
+        le = self.leading_edge(y)[:, None]
+        chord = self.chord(y)[:, None]
+        start = le + chord * edges[:-1]
+        eps = chord * np.diff(edges)
+        shape = (len(strips), len(edges) - 1)
+        yy = np.broadcast_to(y[:, None], shape).ravel()
+        return BoxGrid(
+            load_points=np.column_stack([(start + 0.25 * eps).ravel(), yy]),
+            downwash_points=np.column_stack([(start + 0.75 * eps).ravel(), yy]),
+            areas=(eps * width).ravel(),
+            chords=np.broadcast_to(eps, shape).ravel().copy(),
+            strip=np.broadcast_to(strips[:, None], shape).ravel().astype(np.int64),
+            strip_width=float(width),
+            symmetric=symmetric,
+        )

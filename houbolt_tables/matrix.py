@@ -1,0 +1,147 @@
+"""The normalwash matrix of Scheme I (eqs 25-27) by table lookup.
+
+``w/U = A @ dCp`` with ``A_ij = 0.5 F(X_ij, n_ij, kappa, M) eps_j / lambda``:
+``X_ij = (x_downwash_i - x_load_j) / lambda``, ``n_ij`` the strip offset,
+``eps_j`` box j's chord, ``kappa = 2 k lambda / ref_chord`` and F the
+strip-averaged kernel (kernel-notes.md, normalwash form). For a grid with a
+symmetry plane the image of load strip j seen by strip i has offset
+``i + j + 1``; symmetric motion adds it, antisymmetric motion subtracts it.
+
+Each distinct (X, n) pair is looked up once: a uniform grid repeats its
+offsets, so the lookups are far fewer than the matrix entries. Steady
+matrices (k = 0) use the closed form instead of the table: they are exact.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
+from houbolt_tables import _validate
+from houbolt_tables.geometry import BoxGrid
+from houbolt_tables.steady import steady_kbar
+from houbolt_tables.table import KernelTable
+
+__all__ = ["normalwash_matrix"]
+
+
+def _offsets(grid: BoxGrid, image: bool) -> tuple[NDArray, NDArray]:
+    """(X, n) of every receiving/loaded box pair, or of the loads' mirror images."""
+    lam = grid.strip_width
+    x = (grid.downwash_points[:, 0, None] - grid.load_points[None, :, 0]) / lam
+    s = grid.strip
+    n = s[:, None] + s[None, :] + 1 if image else s[:, None] - s[None, :]
+    return x, np.abs(n)
+
+
+def _distinct(x: NDArray, n: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+    """Distinct (X, n) pairs (X to 1e-12 relative) and the map back to all pairs."""
+    scale = np.max(np.abs(x))
+    key_x = np.round(x.ravel() / scale, 12)
+    _, first, inverse = np.unique(
+        np.stack([key_x, n.ravel()]), axis=1, return_index=True, return_inverse=True
+    )
+    # Each distinct pair is looked up at the exact X of its first occurrence.
+    return x.ravel()[first], n.ravel()[first], inverse.ravel()
+
+
+def _check_domain(table: KernelTable, x: NDArray, n: NDArray, kappa: NDArray) -> None:
+    dom = table.domain
+    ax = np.abs(x)
+    small = ax < dom["x"][0]
+    if np.any(small & (n == 0)):
+        raise ValueError(
+            f"a chordwise offset within a strip is {ax[n == 0].min():.3g} strip widths, below "
+            f"the table's lower bound {dom['x'][0]:g}: use fewer spanwise strips (wider "
+            "strips) or fewer chordwise boxes, so that boxes are not so slender"
+        )
+    if np.any(small):
+        raise ValueError(
+            f"a chordwise offset between different strips is {ax[small].min():.3g} strip "
+            f"widths, below the table's lower bound {dom['x'][0]:g}: this table does not "
+            "cover |X| < its bound for n != 0, which swept or tapered layouts produce; "
+            "shift the chordwise divisions or use an unswept, untapered layout for now"
+        )
+    if ax.max() > dom["x"][1]:
+        raise ValueError(
+            f"a chordwise offset is {ax.max():.3g} strip widths, above the table's bound "
+            f"{dom['x'][1]:g}: use fewer spanwise strips or a larger table"
+        )
+    if n.max() > dom["n"][1]:
+        raise ValueError(
+            f"the grid spans {int(n.max())} strips, more than the table's {dom['n'][1]:g}: "
+            "use fewer spanwise strips or a larger table"
+        )
+    if kappa.max() > dom["kappa"][1]:
+        raise ValueError(
+            f"the strip reduced frequency 2 k lambda / ref_chord reaches {kappa.max():.3g}, "
+            f"above the table's {dom['kappa'][1]:g}: use narrower strips or a larger table"
+        )
+
+
+def normalwash_matrix(
+    grid: BoxGrid,
+    table: KernelTable,
+    *,
+    mach: float | Sequence[float],
+    k: float | Sequence[float],
+    ref_chord: float,
+    antisymmetric: bool = False,
+) -> NDArray[np.complex128]:
+    """Matrix ``A`` with ``w/U = A @ dCp`` (Scheme I, eqs 25-27).
+
+    Parameters
+    ----------
+    grid : BoxGrid
+        The boxes.
+    table : KernelTable
+        The kernel table (from :func:`houbolt_tables.load_table`).
+    mach : float or 1-D sequence
+        Mach number(s), 0 <= M < 1.
+    k : float or 1-D sequence
+        Reduced frequency(ies) ``omega ref_chord / (2 U)``, >= 0.
+    ref_chord : float
+        Reference chord of ``k`` (same unit as the grid).
+    antisymmetric : bool
+        For a grid with a symmetry plane: antisymmetric motion (images
+        subtracted) instead of symmetric (images added).
+
+    Returns
+    -------
+    ndarray of complex
+        (N, N) for scalar ``mach`` and ``k``; (len(mach), len(k), N, N) if
+        either is a sequence.
+
+    Raises
+    ------
+    ValueError
+        For invalid arguments, or a grid whose offsets or frequencies fall
+        outside the table's domain (the message says what to change).
+    """
+    scalar = np.ndim(mach) == 0 and np.ndim(k) == 0
+    machs = _validate.machs(np.atleast_1d(mach))
+    ks = _validate.frequencies(np.atleast_1d(np.asarray(k, dtype=float)))
+    if not np.isfinite(ref_chord) or ref_chord <= 0:
+        raise ValueError(f"ref_chord must be positive, got {ref_chord!r}")
+    if antisymmetric and not grid.symmetric:
+        raise ValueError("antisymmetric=True needs a grid with a symmetry plane (symmetric=True)")
+    lam = grid.strip_width
+    kappas = 2.0 * ks * lam / ref_chord
+    terms = [(1.0, _offsets(grid, image=False))]
+    if grid.symmetric:
+        terms.append((-1.0 if antisymmetric else 1.0, _offsets(grid, image=True)))
+    for _, (x, n) in terms:
+        if np.any(kappas > 0):
+            _check_domain(table, x, n, kappas)
+    weight = 0.5 * grid.chords[None, :] / lam
+    out = np.zeros((len(machs), len(kappas), grid.size, grid.size), dtype=complex)
+    for sign, (x, n) in terms:
+        xs, ns, inverse = _distinct(x, n)
+        for a, m in enumerate(machs):
+            for b, kappa in enumerate(kappas):
+                # Steady: the closed form (eqs 45, 68) is exact and needs no table.
+                f = table.kbar(xs, ns, kappa, m) if kappa > 0 else steady_kbar(xs, ns, m)
+                out[a, b] += sign * f[inverse].reshape(x.shape) * weight
+    return out[0, 0] if scalar else out

@@ -1,0 +1,120 @@
+"""The normalwash matrix against DLR's panelaero (a test peer, never a runtime dependency).
+
+panelaero's vortex lattice is the steady limit of the same normalwash form, so steady
+matrices must agree entry by entry; its quartic doublet lattice approximates the kernel
+spanwise, so oscillatory matrices agree off the load strip and differ on it by about
+1 % (the doublet lattice's spanwise fit is the one in error there: kernel-notes.md).
+"""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+from panelaero import DLM, VLM
+
+from houbolt_tables import load_table
+from houbolt_tables.geometry import BoxGrid, Planform
+from houbolt_tables.matrix import normalwash_matrix
+
+
+@pytest.fixture(scope="module")
+def table():
+    return load_table()
+
+
+def panelaero_grid(grid: BoxGrid) -> dict:
+    """panelaero's aerogrid of a planar BoxGrid (deep-copied before each use: it
+    rescales its input in place)."""
+    n, lam = grid.size, grid.strip_width
+    z = np.zeros(n)
+    (xl, yl), (xd, yd) = grid.load_points.T, grid.downwash_points.T
+    return {
+        "offset_j": np.column_stack([xd, yd, z]),
+        "offset_l": np.column_stack([xl, yl, z]),
+        "offset_k": np.column_stack([xl, yl, z]),
+        "offset_P1": np.column_stack([xl, yl - lam / 2, z]),
+        "offset_P3": np.column_stack([xl, yl + lam / 2, z]),
+        "N": np.tile([0.0, 0.0, 1.0], (n, 1)),
+        "A": grid.areas.copy(),
+        "l": grid.chords.copy(),
+        "n": n,
+    }
+
+
+@pytest.mark.parametrize("mach", [0.0, 0.5])
+def test_steady_equals_vortex_lattice(table, mach):
+    grid = Planform.rectangle(1.0, 1.0).grid(4, 8)
+    a = normalwash_matrix(grid, table, mach=mach, k=0.0, ref_chord=1.0)
+    vlm, _ = VLM.calc_Ajj(copy.deepcopy(panelaero_grid(grid)), mach)
+    assert np.abs(a - vlm).max() <= 1e-10 * np.abs(vlm).max()
+
+
+@pytest.mark.parametrize("kappa", [0.25, 0.5])
+def test_oscillatory_against_doublet_lattice(table, kappa):
+    grid = Planform.rectangle(1.0, 2.0).grid(4, 8)
+    lam = grid.strip_width
+    a = normalwash_matrix(grid, table, mach=0.5, k=kappa / (2 * lam), ref_chord=1.0)
+    pa = copy.deepcopy(panelaero_grid(grid))
+    dlm = VLM.calc_Ajj(copy.deepcopy(pa), 0.5)[0] + DLM.calc_Ajj(pa, 0.5, kappa / lam, "quartic")
+    rel = np.abs(a - dlm) / np.abs(dlm)
+    same = grid.strip[:, None] == grid.strip[None, :]
+    assert rel[~same].max() <= 1e-3
+    # On the load strip the two differ at the percent level, growing with kappa.
+    assert 1e-3 < rel[same].max() < 3e-2
+
+
+def test_symmetry_plane_equals_full_span(table):
+    """Half span with its symmetry plane gives the full-span loads, for symmetric motion
+    (images added) and antisymmetric motion such as rolling (images subtracted)."""
+    # Unswept and untapered: the shipped table has no |X| < 0.05 for n != 0.
+    wing = Planform.rectangle(1.2, 2.0)
+    chordwise = 3
+    full, half = wing.grid(chordwise, 4), wing.grid(chordwise, 4, symmetric=True)
+    # The half-grid box of each full-grid box, or of its mirror image.
+    strip = np.where(full.strip >= 0, full.strip, -full.strip - 1)
+    twin = strip * chordwise + np.arange(full.size) % chordwise
+    port = full.strip < 0
+    rng = np.random.default_rng(1)
+    w_half = rng.standard_normal(half.size) + 1j * rng.standard_normal(half.size)
+    for antisymmetric in (False, True):
+        w_full = w_half[twin] * np.where(port & antisymmetric, -1.0, 1.0)
+        for mach, k in ((0.0, 0.0), (0.6, 0.4)):
+            a_full = normalwash_matrix(full, table, mach=mach, k=k, ref_chord=1.0)
+            a_half = normalwash_matrix(
+                half, table, mach=mach, k=k, ref_chord=1.0, antisymmetric=antisymmetric
+            )
+            p_full = np.linalg.solve(a_full, w_full)[~port]
+            p_half = np.linalg.solve(a_half, w_half)
+            np.testing.assert_allclose(
+                p_half, p_full, rtol=1e-10, atol=1e-12 * np.abs(p_full).max()
+            )
+
+
+def test_sequences_of_mach_and_k(table):
+    grid = Planform.rectangle(1.0, 1.0).grid(3, 3)
+    machs, ks = [0.0, 0.5], [0.0, 0.2, 0.4]
+    stack = normalwash_matrix(grid, table, mach=machs, k=ks, ref_chord=1.0)
+    assert stack.shape == (2, 3, grid.size, grid.size)
+    for a, m in enumerate(machs):
+        for b, k in enumerate(ks):
+            np.testing.assert_array_equal(
+                stack[a, b], normalwash_matrix(grid, table, mach=m, k=k, ref_chord=1.0)
+            )
+
+
+def test_grid_outside_the_table_says_what_to_change(table):
+    slender = Planform.rectangle(1.0, 1.0).grid(60, 1)  # quarter-chord spacing 0.008 strips
+    with pytest.raises(ValueError, match="fewer spanwise strips"):
+        normalwash_matrix(slender, table, mach=0.5, k=0.5, ref_chord=1.0)
+    swept = Planform.trapezoid(1.0, 0.4, 1.0, sweep_le_deg=30.0).grid(40, 20)
+    with pytest.raises(ValueError, match="between different strips"):
+        normalwash_matrix(swept, table, mach=0.5, k=0.5, ref_chord=1.0)
+    many = Planform.rectangle(1.0, 10.0).grid(2, 40)  # 80 strips full span
+    with pytest.raises(ValueError, match="strips"):
+        normalwash_matrix(many, table, mach=0.5, k=0.1, ref_chord=1.0)
+    with pytest.raises(ValueError, match="mach"):
+        normalwash_matrix(many, table, mach=1.0, k=0.1, ref_chord=1.0)
+    with pytest.raises(ValueError, match="antisymmetric"):
+        normalwash_matrix(many, table, mach=0.5, k=0.1, ref_chord=1.0, antisymmetric=True)

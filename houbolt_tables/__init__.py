@@ -8,11 +8,13 @@ by the separate ``tablegen`` package.
 __version__ = "0.1.0"  # the one place the version is set (pyproject reads it)
 
 from houbolt_tables.geometry import BoxGrid, Planform
+from houbolt_tables.loads import AeroMatrix, solve
 from houbolt_tables.matrix import normalwash_matrix
 from houbolt_tables.schema import TableFormatError
 from houbolt_tables.table import KernelTable, TableNotFoundError, load_table
 
 __all__ = [
+    "AeroMatrix",
     "BoxGrid",
     "KernelTable",
     "Planform",
@@ -21,4 +23,5 @@ __all__ = [
     "__version__",
     "load_table",
     "normalwash_matrix",
+    "solve",
 ]

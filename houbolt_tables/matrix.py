@@ -37,12 +37,15 @@ def _offsets(grid: BoxGrid, image: bool) -> tuple[NDArray, NDArray]:
 
 
 def _distinct(x: NDArray, n: NDArray) -> tuple[NDArray, NDArray, NDArray]:
-    """Distinct (X, n) pairs (X to 1e-12 relative) and the map back to all pairs."""
-    scale = np.max(np.abs(x))
-    key_x = np.round(x.ravel() / scale, 12)
-    _, first, inverse = np.unique(
-        np.stack([key_x, n.ravel()]), axis=1, return_index=True, return_inverse=True
-    )
+    """Distinct (X, n) pairs (X to 6e-14 of the largest |X|) and the map back to all pairs.
+
+    Each pair becomes one int64 key, n above X quantized to 2^-44 of the
+    largest |X|, so that one sort of integers finds them.
+    """
+    quantum = np.max(np.abs(x)) * 2.0**-44  # levels within +-2^44, offset to stay positive
+    levels = np.round(x.ravel() / quantum).astype(np.int64) + 2**46
+    keys = (n.ravel().astype(np.int64) << 48) + levels
+    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
     # Each distinct pair is looked up at the exact X of its first occurrence.
     return x.ravel()[first], n.ravel()[first], inverse.ravel()
 

@@ -50,6 +50,46 @@ def _distinct(x: NDArray, n: NDArray) -> tuple[NDArray, NDArray, NDArray]:
     return x.ravel()[first], n.ravel()[first], inverse.ravel()
 
 
+def _lattice(grid: BoxGrid) -> tuple[NDArray, NDArray, NDArray] | None:
+    """(strips, load x, downwash x of one strip) if every strip has the same boxes."""
+    strips = np.unique(grid.strip)
+    if grid.size % len(strips):
+        return None
+    shape = (len(strips), grid.size // len(strips))
+    xl = grid.load_points[:, 0].reshape(shape)
+    xd = grid.downwash_points[:, 0].reshape(shape)
+    same = np.all(grid.strip.reshape(shape) == strips[:, None])
+    if not (same and np.all(xl == xl[0]) and np.all(xd == xd[0])):
+        return None
+    return strips, xl[0], xd[0]
+
+
+def _plan(grid: BoxGrid, image: bool) -> tuple[NDArray, NDArray, NDArray]:
+    """Distinct lookups (X, n) and, for every matrix entry, the index of its lookup.
+
+    When every strip has the same boxes (a rectangular, unswept layout) an
+    entry depends only on the pair of strips and the pair of chordwise
+    positions, so the distinct lookups are known without a search.
+    """
+    lattice = _lattice(grid)
+    if lattice is None:
+        x, n = _offsets(grid, image)
+        xs, ns, inverse = _distinct(x, n)
+        return xs, ns, inverse.reshape(x.shape)
+    strips, xl, xd = lattice
+    m = len(xl)
+    chord_x = ((xd[:, None] - xl[None, :]) / grid.strip_width).ravel()
+    pair = strips[:, None] + strips[None, :] + 1 if image else strips[:, None] - strips[None, :]
+    values, which = np.unique(np.abs(pair), return_inverse=True)
+    index = (
+        which.reshape(pair.shape)[:, None, :, None] * m * m
+        + (np.arange(m)[:, None] * m + np.arange(m))[None, :, None, :]
+    )
+    xs = np.tile(chord_x, len(values))
+    ns = np.repeat(values, m * m)
+    return xs, ns, index.reshape(grid.size, grid.size)
+
+
 def _check_domain(table: KernelTable, x: NDArray, n: NDArray, kappa: NDArray) -> None:
     dom = table.domain
     ax = np.abs(x)
@@ -132,19 +172,18 @@ def normalwash_matrix(
         raise ValueError("antisymmetric=True needs a grid with a symmetry plane (symmetric=True)")
     lam = grid.strip_width
     kappas = 2.0 * ks * lam / ref_chord
-    terms = [(1.0, _offsets(grid, image=False))]
+    terms = [(1.0, _plan(grid, image=False))]
     if grid.symmetric:
-        terms.append((-1.0 if antisymmetric else 1.0, _offsets(grid, image=True)))
-    for _, (x, n) in terms:
-        if np.any(kappas > 0):
-            _check_domain(table, x, n, kappas)
+        terms.append((-1.0 if antisymmetric else 1.0, _plan(grid, image=True)))
+    if np.any(kappas > 0):
+        for _, (xs, ns, _) in terms:
+            _check_domain(table, xs, ns, kappas)
     weight = 0.5 * grid.chords[None, :] / lam
     out = np.zeros((len(machs), len(kappas), grid.size, grid.size), dtype=complex)
-    for sign, (x, n) in terms:
-        xs, ns, inverse = _distinct(x, n)
+    for sign, (xs, ns, index) in terms:
         for a, m in enumerate(machs):
             for b, kappa in enumerate(kappas):
                 # Steady: the closed form (eqs 45, 68) is exact and needs no table.
                 f = table.kbar(xs, ns, kappa, m) if kappa > 0 else steady_kbar(xs, ns, m)
-                out[a, b] += sign * f[inverse].reshape(x.shape) * weight
+                out[a, b] += sign * f[index] * weight
     return out[0, 0] if scalar else out

@@ -118,3 +118,24 @@ def test_grid_outside_the_table_says_what_to_change(table):
         normalwash_matrix(many, table, mach=1.0, k=0.1, ref_chord=1.0)
     with pytest.raises(ValueError, match="antisymmetric"):
         normalwash_matrix(many, table, mach=0.5, k=0.1, ref_chord=1.0, antisymmetric=True)
+
+
+@pytest.mark.parametrize("symmetric", [False, True])
+def test_matrix_is_its_definition(table, symmetric):
+    """Entry by entry A_ij = 0.5 F(X_ij, n_ij) eps_j / lambda (+- the image term),
+    evaluated without the matrix's deduplication of repeated offsets."""
+    grid = Planform.rectangle(1.0, 1.5).grid(3, 4, symmetric=symmetric)
+    lam, mach, k = grid.strip_width, 0.4, 0.3
+    kappa = 2 * k * lam / 1.0
+    x = (grid.downwash_points[:, 0, None] - grid.load_points[None, :, 0]) / lam
+    n = grid.strip[:, None] - grid.strip[None, :]
+    expected = 0.5 * table.kbar(x, n, kappa, mach) * grid.chords / lam
+    for antisymmetric in (False, True) if symmetric else (False,):
+        a = normalwash_matrix(
+            grid, table, mach=mach, k=k, ref_chord=1.0, antisymmetric=antisymmetric
+        )
+        want = expected
+        if symmetric:
+            image = 0.5 * table.kbar(x, grid.strip[:, None] + grid.strip + 1, kappa, mach)
+            want = expected + (-1 if antisymmetric else 1) * image * grid.chords / lam
+        np.testing.assert_allclose(a, want, rtol=1e-13, atol=0)

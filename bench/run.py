@@ -10,6 +10,8 @@ same on any machine:
   (as in a matrix); baseline: the direct kernel's time per random point;
 * direct kernel: random single points, and whole rows of one (n, kappa, M)
   (the generator's access pattern, which shares one quadrature per row);
+* matrix: ``normalwash_matrix`` of a 40 x 40 box rectangular wing at M = 0.5,
+  k = 0.5, against panelaero's ``VLM.calc_Ajj + DLM.calc_Ajj(quartic)``;
 * build: ``TableSpec.ci()`` with 2 workers, and with ``--full`` the default
   table with all cores (baseline: the serial time, estimated from twelve
   chunks drawn over the table; the build adds the final error check).
@@ -72,6 +74,40 @@ def _direct(spec: TableSpec) -> dict:
     }
 
 
+def _matrix(table) -> dict:
+    """normalwash_matrix against panelaero's VLM + quartic DLM (issue 3's pair of
+    codes), on the 40 x 40 box full-span rectangular wing at M = 0.5, k = 0.5."""
+    import copy
+
+    from panelaero import DLM, VLM
+
+    from houbolt_tables import Planform, normalwash_matrix
+
+    grid = Planform.rectangle(1.0, 1.0).grid(40, 20)
+    ours, _ = _timed(normalwash_matrix, grid, table, mach=0.5, k=0.5, ref_chord=1.0)
+    n, lam = grid.size, grid.strip_width
+    z = np.zeros(n)
+    (xl, yl), (xd, yd) = grid.load_points.T, grid.downwash_points.T
+    aerogrid = {
+        "offset_j": np.column_stack([xd, yd, z]),
+        "offset_l": np.column_stack([xl, yl, z]),
+        "offset_P1": np.column_stack([xl, yl - lam / 2, z]),
+        "offset_P3": np.column_stack([xl, yl + lam / 2, z]),
+        "N": np.tile([0.0, 0.0, 1.0], (n, 1)),
+        "A": grid.areas.copy(),
+        "l": grid.chords.copy(),
+        "n": n,
+    }
+
+    def peer():
+        return VLM.calc_Ajj(copy.deepcopy(aerogrid), 0.5)[0] + DLM.calc_Ajj(
+            copy.deepcopy(aerogrid), 0.5, 2 * 0.5 / 1.0, "quartic"
+        )
+
+    theirs, _ = _timed(peer)
+    return {"boxes": n, "seconds": ours, "panelaero_seconds": theirs, "ratio": theirs / ours}
+
+
 def _build(spec: TableSpec, folder: Path, jobs: int) -> tuple[dict, Path]:
     chunks = spec.chunks()
     rng = np.random.default_rng(0)  # a fixed sample over every n and kappa block
@@ -112,6 +148,8 @@ def main() -> None:
         spec = TableSpec.from_json(table.attrs["spec"])
         results["lookup"] = {"table": which, **_lookups(table, spec)}
         results["direct_kernel"] = _direct(spec)
+        if which == "default":
+            results["matrix_uniform_40x40"] = _matrix(table)
     Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
     print(json.dumps(results, indent=2))
 

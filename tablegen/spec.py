@@ -93,12 +93,16 @@ class TableSpec:
 
     @classmethod
     def default(cls) -> TableSpec:
-        """The shipped table: 0.05 <= |X| <= 64, n = 0..64, kappa <= 2, M <= 0.9."""
+        """The shipped table: 0.05 <= |X| <= 64, n = 0..64, kappa <= 2, M <= 0.9.
+
+        Builds in about 100 s on 2 cores into 56.7 MiB (``make bench``); worst
+        interpolation error 2.3e-6 of ``|F| + 0.01`` at 2000 random points.
+        """
         return cls()
 
     @classmethod
     def ci(cls) -> TableSpec:
-        """A small table for tests: builds in seconds on 2 cores."""
+        """A small table for tests: builds in about 2 s on 2 cores (0.3 MiB)."""
         return cls(
             name="houbolt-kbar-ci",
             x_min=0.1,

@@ -8,6 +8,7 @@ by the separate ``tablegen`` package.
 __version__ = "0.1.0"  # the one place the version is set (pyproject reads it)
 
 from houbolt_tables.geometry import BoxGrid, Planform
+from houbolt_tables.guidance import recommend_grid
 from houbolt_tables.loads import AeroMatrix, solve
 from houbolt_tables.matrix import normalwash_matrix
 from houbolt_tables.schema import TableFormatError
@@ -23,5 +24,6 @@ __all__ = [
     "__version__",
     "load_table",
     "normalwash_matrix",
+    "recommend_grid",
     "solve",
 ]

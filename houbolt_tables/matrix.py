@@ -14,6 +14,7 @@ matrices (k = 0) use the closed form instead of the table: they are exact.
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 
 import numpy as np
@@ -21,6 +22,7 @@ from numpy.typing import NDArray
 
 from houbolt_tables import _validate
 from houbolt_tables.geometry import BoxGrid
+from houbolt_tables.guidance import recommend_grid
 from houbolt_tables.steady import steady_kbar
 from houbolt_tables.table import KernelTable
 
@@ -124,6 +126,29 @@ def _check_domain(table: KernelTable, x: NDArray, n: NDArray, kappa: NDArray) ->
         )
 
 
+def _warn_if_coarse(grid: BoxGrid, machs: NDArray, ks: NDArray, ref_chord: float) -> None:
+    """UserWarning when boxes or strips exceed Section VII's guidance."""
+    for m in machs:
+        for k in ks:
+            limits = recommend_grid(float(k), float(m), ref_chord)
+            if grid.chords.max() > limits["max_box_length"]:
+                warnings.warn(
+                    f"boxes up to {grid.chords.max():.3g} long exceed Section VII's "
+                    f"max_box_length {limits['max_box_length']:.3g} at k = {k:g}, M = {m:g} "
+                    "(12 intervals a wavelength): refine the chordwise division",
+                    UserWarning,
+                    stacklevel=3,
+                )
+            if grid.strip_width > limits["max_strip_width"] and not grid.two_dimensional:
+                warnings.warn(
+                    f"strip width {grid.strip_width:.3g} exceeds Section VII's "
+                    f"max_strip_width {limits['max_strip_width']:.3g} at k = {k:g}, M = {m:g}: "
+                    "use more spanwise strips",
+                    UserWarning,
+                    stacklevel=3,
+                )
+
+
 def normalwash_matrix(
     grid: BoxGrid,
     table: KernelTable,
@@ -178,6 +203,7 @@ def normalwash_matrix(
     if np.any(kappas > 0):
         for _, (xs, ns, _) in terms:
             _check_domain(table, xs, ns, kappas)
+    _warn_if_coarse(grid, machs, ks, ref_chord)
     weight = 0.5 * grid.chords[None, :] / lam
     out = np.zeros((len(machs), len(kappas), grid.size, grid.size), dtype=complex)
     for sign, (xs, ns, index) in terms:

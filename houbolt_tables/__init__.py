@@ -11,6 +11,7 @@ from houbolt_tables.geometry import BoxGrid, Planform
 from houbolt_tables.guidance import recommend_grid
 from houbolt_tables.loads import AeroMatrix, solve
 from houbolt_tables.matrix import normalwash_matrix
+from houbolt_tables.richardson import richardson
 from houbolt_tables.schema import TableFormatError
 from houbolt_tables.table import KernelTable, TableNotFoundError, load_table
 
@@ -25,5 +26,6 @@ __all__ = [
     "load_table",
     "normalwash_matrix",
     "recommend_grid",
+    "richardson",
     "solve",
 ]

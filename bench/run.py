@@ -85,19 +85,7 @@ def _matrix(table) -> dict:
 
     grid = Planform.rectangle(1.0, 1.0).grid(40, 20)
     ours, _ = _timed(normalwash_matrix, grid, table, mach=0.5, k=0.5, ref_chord=1.0)
-    n, lam = grid.size, grid.strip_width
-    z = np.zeros(n)
-    (xl, yl), (xd, yd) = grid.load_points.T, grid.downwash_points.T
-    aerogrid = {
-        "offset_j": np.column_stack([xd, yd, z]),
-        "offset_l": np.column_stack([xl, yl, z]),
-        "offset_P1": np.column_stack([xl, yl - lam / 2, z]),
-        "offset_P3": np.column_stack([xl, yl + lam / 2, z]),
-        "N": np.tile([0.0, 0.0, 1.0], (n, 1)),
-        "A": grid.areas.copy(),
-        "l": grid.chords.copy(),
-        "n": n,
-    }
+    aerogrid = grid.panelaero_aerogrid()
 
     def peer():
         return VLM.calc_Ajj(copy.deepcopy(aerogrid), 0.5)[0] + DLM.calc_Ajj(
@@ -105,7 +93,12 @@ def _matrix(table) -> dict:
         )
 
     theirs, _ = _timed(peer)
-    return {"boxes": n, "seconds": ours, "panelaero_seconds": theirs, "ratio": theirs / ours}
+    return {
+        "boxes": grid.size,
+        "seconds": ours,
+        "panelaero_seconds": theirs,
+        "ratio": theirs / ours,
+    }
 
 
 def _build(spec: TableSpec, folder: Path, jobs: int) -> tuple[dict, Path]:

@@ -65,6 +65,27 @@ class BoxGrid:
         """Number of boxes N."""
         return len(self.areas)
 
+    def panelaero_aerogrid(self) -> dict:
+        """This planar grid as DLR panelaero's ``aerogrid`` dict, to compare with its
+        vortex and doublet lattices: the same load, downwash and vortex points.
+
+        panelaero rescales its input in place: pass it a ``copy.deepcopy``.
+        """
+        n, half = self.size, 0.5 * self.strip_width
+        z = np.zeros(n)
+        (xl, yl), (xd, yd) = self.load_points.T, self.downwash_points.T
+        return {
+            "offset_j": np.column_stack([xd, yd, z]),
+            "offset_l": np.column_stack([xl, yl, z]),
+            "offset_k": np.column_stack([xl, yl, z]),
+            "offset_P1": np.column_stack([xl, yl - half, z]),
+            "offset_P3": np.column_stack([xl, yl + half, z]),
+            "N": np.tile([0.0, 0.0, 1.0], (n, 1)),
+            "A": self.areas.copy(),
+            "l": self.chords.copy(),
+            "n": n,
+        }
+
     def translated(self, dx: float) -> BoxGrid:
         """The same grid moved downstream by ``dx`` (to place a tail behind a wing)."""
         shift = np.array([dx, 0.0])

@@ -25,22 +25,8 @@ def table():
 
 
 def panelaero_grid(grid: BoxGrid) -> dict:
-    """panelaero's aerogrid of a planar BoxGrid (deep-copied before each use: it
-    rescales its input in place)."""
-    n, lam = grid.size, grid.strip_width
-    z = np.zeros(n)
-    (xl, yl), (xd, yd) = grid.load_points.T, grid.downwash_points.T
-    return {
-        "offset_j": np.column_stack([xd, yd, z]),
-        "offset_l": np.column_stack([xl, yl, z]),
-        "offset_k": np.column_stack([xl, yl, z]),
-        "offset_P1": np.column_stack([xl, yl - lam / 2, z]),
-        "offset_P3": np.column_stack([xl, yl + lam / 2, z]),
-        "N": np.tile([0.0, 0.0, 1.0], (n, 1)),
-        "A": grid.areas.copy(),
-        "l": grid.chords.copy(),
-        "n": n,
-    }
+    """panelaero's aerogrid of the grid (a fresh copy: panelaero rescales it in place)."""
+    return copy.deepcopy(grid.panelaero_aerogrid())
 
 
 @pytest.mark.parametrize("mach", [0.0, 0.5])

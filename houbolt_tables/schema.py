@@ -210,9 +210,14 @@ def write(path, contents: TableContents) -> None:
         wake.dims[1].attach_scale(f[WAKE_AXIS])
         for aux, axis in AUX_AXES.items():
             f[aux].dims[0].attach_scale(f[axis])
-        for key in sorted(attrs):
-            value = attrs[key]
-            f.attrs[key] = np.bytes_(value.encode()) if isinstance(value, str) else value
+        write_attrs(f, attrs)
+
+
+def write_attrs(obj, attrs: dict[str, Any]) -> None:
+    """Store attributes on an h5py object as the format does: strings fixed-length."""
+    for key in sorted(attrs):
+        value = attrs[key]
+        obj.attrs[key] = np.bytes_(value.encode()) if isinstance(value, str) else value
 
 
 def attrs_digest(attrs: dict[str, Any]) -> str:

@@ -11,7 +11,7 @@ import sys
 from pathlib import Path
 
 from houbolt_tables import load_table
-from houbolt_tables.table import MANIFEST, TableNotFoundError, default_table_path, file_sha256
+from houbolt_tables.table import MANIFEST, TableNotFoundError, file_sha256
 from tablegen.generate import error_metric, generate, random_points
 from tablegen.kernel import kbar
 from tablegen.spec import TableSpec
@@ -41,12 +41,8 @@ def _cmd_generate(args: argparse.Namespace) -> int:
     return 0
 
 
-def _table(path: str | None):
-    return load_table(path if path else default_table_path())
-
-
 def _cmd_info(args: argparse.Namespace) -> int:
-    table = _table(args.path)
+    table = load_table(args.path)
     attrs = table.attrs
     print(f"file            {table.source} ({table.source.stat().st_size:,} bytes)")
     print(f"format          {attrs['format']} {attrs['format_version']}")
@@ -61,7 +57,7 @@ def _cmd_info(args: argparse.Namespace) -> int:
 
 
 def _cmd_verify(args: argparse.Namespace) -> int:
-    table = _table(args.path)
+    table = load_table(args.path)
     spec = TableSpec.from_json(table.attrs["spec"])
     stated = json.loads(table.attrs["interpolation_error"])["max"]
     points = random_points(spec, args.samples, seed=args.seed)

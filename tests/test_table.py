@@ -582,10 +582,9 @@ def test_wrong_format_major_version(ci_table_path, tmp_path):
 def rewrite_attrs(path: Path, **changes) -> None:
     """Change attributes as a genuine writer would: with a valid attribute checksum."""
     with h5py.File(path, "r+") as f:
-        for key, value in changes.items():
-            f.attrs[key] = np.bytes_(value.encode()) if isinstance(value, str) else value
+        schema.write_attrs(f, changes)
         digest = schema.attrs_digest(schema.read_attrs(f))
-        f.attrs[schema.ATTRS_DIGEST] = np.bytes_(digest.encode())
+        schema.write_attrs(f, {schema.ATTRS_DIGEST: digest})
 
 
 def test_attribute_edited_without_checksum_refused(ci_table_path, tmp_path):

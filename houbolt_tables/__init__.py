@@ -9,8 +9,15 @@ __version__ = "0.1.0"  # the one place the version is set (pyproject reads it)
 
 from houbolt_tables.geometry import BoxGrid, Planform
 from houbolt_tables.guidance import recommend_grid
-from houbolt_tables.loads import AeroMatrix, solve
+from houbolt_tables.loads import (
+    AeroMatrix,
+    lift_coefficient,
+    moment_coefficient,
+    solve,
+    span_loading,
+)
 from houbolt_tables.matrix import normalwash_matrix
+from houbolt_tables.modes import Modes, generalized_forces, rigid_modes
 from houbolt_tables.richardson import richardson
 from houbolt_tables.schema import TableFormatError
 from houbolt_tables.table import KernelTable, TableNotFoundError, load_table
@@ -19,13 +26,19 @@ __all__ = [
     "AeroMatrix",
     "BoxGrid",
     "KernelTable",
+    "Modes",
     "Planform",
     "TableFormatError",
     "TableNotFoundError",
     "__version__",
+    "generalized_forces",
+    "lift_coefficient",
     "load_table",
+    "moment_coefficient",
     "normalwash_matrix",
     "recommend_grid",
     "richardson",
+    "rigid_modes",
     "solve",
+    "span_loading",
 ]

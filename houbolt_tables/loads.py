@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from houbolt_tables.geometry import BoxGrid
 from houbolt_tables.matrix import normalwash_matrix
+from houbolt_tables.modes import Modes, generalized_forces
 from houbolt_tables.table import KernelTable
 
 __all__ = ["AeroMatrix", "lift_coefficient", "moment_coefficient", "solve", "span_loading"]
@@ -43,6 +44,7 @@ class AeroMatrix:
         from scipy.linalg import lu_factor  # the factorization only; loaded on first use
 
         self.grid = grid
+        self.mach, self.k, self.ref_chord = mach, k, ref_chord
         self.matrix = normalwash_matrix(
             grid, table, mach=mach, k=k, ref_chord=ref_chord, antisymmetric=antisymmetric
         )
@@ -56,6 +58,18 @@ class AeroMatrix:
         if w.shape[0] != self.grid.size:
             raise ValueError(f"w_over_U has {w.shape[0]} rows, the grid {self.grid.size} boxes")
         return lu_solve(self._lu, w)
+
+    def generalized_forces(self, modes: Modes) -> NDArray[np.complex128]:
+        """Generalized aerodynamic forces ``Q`` (m, m) of ``modes`` at this (M, k).
+
+        Column j holds the work done through every mode by the pressure of
+        mode j's motion: ``Q_ij = sum_boxes Z_i dCp_j area``
+        (:func:`houbolt_tables.modes.generalized_forces`).
+        """
+        if modes.grid is not self.grid:
+            raise ValueError("the modes belong to another grid than this matrix")
+        dcp = self.solve(modes.downwash(self.k, self.ref_chord))
+        return generalized_forces(modes, dcp)
 
 
 def solve(

@@ -10,8 +10,10 @@ same on any machine:
   (as in a matrix); baseline: the direct kernel's time per random point;
 * direct kernel: random single points, and whole rows of one (n, kappa, M)
   (the generator's access pattern, which shares one quadrature per row);
-* matrix: ``normalwash_matrix`` of a 40 x 40 box rectangular wing at M = 0.5,
-  k = 0.5, against panelaero's ``VLM.calc_Ajj + DLM.calc_Ajj(quartic)``;
+* assembly: ``normalwash_matrix`` of full-span rectangular and tapered swept
+  wings, N = 100 to 6,400 boxes, at M = 0.5, k = 0.5, against panelaero's
+  ``VLM.calc_Ajj + DLM.calc_Ajj(quartic)`` (up to 1,600 boxes; all sizes with
+  ``--full``), with the peak memory of the assembly;
 * build: ``TableSpec.ci()`` with 2 workers, and with ``--full`` the default
   table with all cores (baseline: the serial time, estimated from twelve
   chunks drawn over the table; the build adds the final error check).
@@ -74,31 +76,72 @@ def _direct(spec: TableSpec) -> dict:
     }
 
 
-def _matrix(table) -> dict:
-    """normalwash_matrix against panelaero's VLM + quartic DLM (issue 3's pair of
-    codes), on the 40 x 40 box full-span rectangular wing at M = 0.5, k = 0.5."""
+# Box layouts (chordwise, spanwise strips per half) for N = 100 .. 6,400, all within the
+# shipped table (at most 64 strips across the span, |X| <= 64 strip widths).
+SIZES = {100: (10, 5), 400: (20, 10), 1600: (40, 20), 3600: (60, 30), 6400: (100, 32)}
+WINGS = {
+    "uniform": ("rectangle, chord 1, semispan 1", (1.0, 1.0, 1.0, 0.0)),
+    "swept": ("taper 0.4, leading edge 30 deg, root chord 1, semispan 1", (1.0, 0.4, 1.0, 30.0)),
+}
+
+
+def _peak_bytes(func, *args, **kwargs) -> tuple[int, object]:
+    """Peak memory traced during a call beyond what was held before (numpy reports its
+    allocations to tracemalloc)."""
+    import tracemalloc
+
+    tracemalloc.start()
+    base = tracemalloc.get_traced_memory()[0]
+    result = func(*args, **kwargs)
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return peak - base, result
+
+
+def _assembly(table, panelaero_up_to: int) -> dict:
+    """normalwash_matrix against panelaero's VLM + quartic DLM (issue 3's pair of codes),
+    full-span wings at M = 0.5, k = 0.5, N = 100 .. 6,400 boxes: our time (best of two),
+    panelaero's (up to ``panelaero_up_to`` boxes), the ratio, and our peak memory in
+    units of one N x N complex array beyond the result (target <= 4)."""
     import copy
 
     from panelaero import DLM, VLM
 
     from houbolt_tables import Planform, normalwash_matrix
 
-    grid = Planform.rectangle(1.0, 1.0).grid(40, 20)
-    ours, _ = _timed(normalwash_matrix, grid, table, mach=0.5, k=0.5, ref_chord=1.0)
-    aerogrid = grid.panelaero_aerogrid()
+    out: dict = {}
+    for name, (description, shape) in WINGS.items():
+        rows = []
+        for boxes, (chordwise, spanwise) in SIZES.items():
+            grid = Planform.trapezoid(*shape).grid(chordwise, spanwise)
+            assert grid.size == boxes
 
-    def peer():
-        return VLM.calc_Ajj(copy.deepcopy(aerogrid), 0.5)[0] + DLM.calc_Ajj(
-            copy.deepcopy(aerogrid), 0.5, 2 * 0.5 / 1.0, "quartic"
-        )
+            def ours(grid=grid):
+                return normalwash_matrix(grid, table, mach=0.5, k=0.5, ref_chord=1.0)
 
-    theirs, _ = _timed(peer)
-    return {
-        "boxes": grid.size,
-        "seconds": ours,
-        "panelaero_seconds": theirs,
-        "ratio": theirs / ours,
-    }
+            seconds = min(_timed(ours)[0] for _ in range(2))
+            peak, _ = _peak_bytes(ours)
+            matrix_bytes = boxes**2 * 16
+            row = {
+                "boxes": boxes,
+                "layout": [chordwise, 2 * spanwise],
+                "seconds": seconds,
+                "peak_memory_matrices": (peak - matrix_bytes) / matrix_bytes,
+            }
+            if boxes <= panelaero_up_to:
+                aerogrid = grid.panelaero_aerogrid()
+
+                def peer(aerogrid=aerogrid):
+                    return VLM.calc_Ajj(copy.deepcopy(aerogrid), 0.5)[0] + DLM.calc_Ajj(
+                        copy.deepcopy(aerogrid), 0.5, 2 * 0.5 / 1.0, "quartic"
+                    )
+
+                row["panelaero_seconds"] = _timed(peer)[0]
+                row["ratio"] = row["panelaero_seconds"] / seconds
+            rows.append(row)
+        out[name] = {"wing": description, "mach": 0.5, "k": 0.5, "sizes": rows}
+    out["targets"] = {"uniform_ratio_1600": 200, "swept_ratio_1600": 20, "peak_memory_matrices": 4}
+    return out
 
 
 def _build(spec: TableSpec, folder: Path, jobs: int) -> tuple[dict, Path]:
@@ -142,7 +185,7 @@ def main() -> None:
         results["lookup"] = {"table": which, **_lookups(table, spec)}
         results["direct_kernel"] = _direct(spec)
         if which == "default":
-            results["matrix_uniform_40x40"] = _matrix(table)
+            results["assembly"] = _assembly(table, 6400 if args.full else 1600)
     Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
     print(json.dumps(results, indent=2))
 

@@ -7,7 +7,7 @@ by the separate ``tablegen`` package.
 
 __version__ = "0.1.0"  # the one place the version is set (pyproject reads it)
 
-from houbolt_tables.geometry import BoxGrid, Planform
+from houbolt_tables.geometry import Airfoil, BoxGrid, Planform
 from houbolt_tables.guidance import recommend_grid
 from houbolt_tables.loads import (
     AeroMatrix,
@@ -24,6 +24,7 @@ from houbolt_tables.table import KernelTable, TableNotFoundError, load_table
 
 __all__ = [
     "AeroMatrix",
+    "Airfoil",
     "BoxGrid",
     "KernelTable",
     "Modes",

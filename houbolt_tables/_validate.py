@@ -21,10 +21,12 @@ def real_array(name: str, value: ArrayLike) -> NDArray[np.float64]:
     return arr
 
 
-def offsets(x: ArrayLike) -> NDArray[np.float64]:
-    """Chordwise offsets X, nonzero."""
+def offsets(x: ArrayLike, n: ArrayLike | None = None) -> NDArray[np.float64]:
+    """Chordwise offsets X: nonzero, or, given the strip offsets n, nonzero where n = 0
+    (off the load strip the strip-averaged kernel is smooth through X = 0)."""
     x = real_array("x", x)
-    if np.any(x == 0):
+    zero = x == 0 if n is None else (x == 0) & (np.asarray(n) == 0)
+    if np.any(zero):
         raise ValueError("x must be nonzero: the kernel is singular at the load (x = 0)")
     return x
 

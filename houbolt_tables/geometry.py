@@ -21,7 +21,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["BoxGrid", "Planform"]
+__all__ = ["Airfoil", "BoxGrid", "Planform"]
 
 MAX_SWEEP_DEG = 80.0
 
@@ -115,7 +115,10 @@ class BoxGrid:
                     "widths equal (unequal strips are not supported)"
                 )
             if g.symmetric != first.symmetric or g.two_dimensional != first.two_dimensional:
-                raise ValueError("surfaces to combine must all be full-span or all symmetric")
+                raise ValueError(
+                    "surfaces to combine must all be full-span, all symmetric or all "
+                    "two-dimensional"
+                )
         return cls(
             load_points=np.concatenate([g.load_points for g in grids]),
             downwash_points=np.concatenate([g.downwash_points for g in grids]),
@@ -124,6 +127,7 @@ class BoxGrid:
             strip=np.concatenate([g.strip for g in grids]),
             strip_width=first.strip_width,
             symmetric=first.symmetric,
+            two_dimensional=first.two_dimensional,
         )
 
 
@@ -259,4 +263,51 @@ class Planform:
             strip=np.broadcast_to(strips[:, None], shape).ravel().astype(np.int64),
             strip_width=float(width),
             symmetric=symmetric,
+        )
+
+
+@dataclass(frozen=True)
+class Airfoil:
+    """A flat airfoil in two-dimensional flow (infinite span), leading edge at x = 0.
+
+    Attributes
+    ----------
+    chord : float
+        Chord length.
+    """
+
+    chord: float
+
+    def __post_init__(self) -> None:
+        if not np.isfinite(self.chord) or self.chord <= 0:
+            raise ValueError(f"chord must be positive and finite, got {self.chord!r}")
+
+    def grid(self, chordwise: int, *, chord_divisions: Sequence[float] | None = None) -> BoxGrid:
+        """Cut the chord into boxes (Section VI: a load at each box's 1/4 chord, a
+        downwash point at its 3/4 chord).
+
+        Parameters
+        ----------
+        chordwise : int
+            Number of boxes (equal unless ``chord_divisions`` is given).
+        chord_divisions : sequence of float, optional
+            Box edges as fractions of the chord, from 0 to 1.
+
+        Returns
+        -------
+        BoxGrid
+            ``two_dimensional = True``: one strip, per unit span
+            (``strip_width = 1``, ``areas`` = box chords).
+        """
+        edges = self.chord * _divisions(chordwise, chord_divisions)
+        eps = np.diff(edges)
+        zero = np.zeros(len(eps))
+        return BoxGrid(
+            load_points=np.column_stack([edges[:-1] + 0.25 * eps, zero]),
+            downwash_points=np.column_stack([edges[:-1] + 0.75 * eps, zero]),
+            areas=eps.copy(),
+            chords=eps,
+            strip=np.zeros(len(eps), dtype=np.int64),
+            strip_width=1.0,
+            two_dimensional=True,
         )

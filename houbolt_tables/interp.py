@@ -76,6 +76,10 @@ def tensor(
     for (first, weights), stride in zip(stencils, strides[1:], strict=True):
         base = base + first * stride
         offsets = (offsets[:, None] + stride * np.arange(weights.shape[1])).ravel()
+    if len(stencils) == 1:
+        # One axis: a single gather and a weighted sum, no blocking needed.
+        weights = stencils[0][1]
+        return np.einsum("ij,ij->i", flat[base[:, None] + offsets], weights)
     orders = [w.shape[1] for _, w in stencils]
     out = np.empty(len(base), dtype=complex)
     # With a stencil over several axes, points in table order make the

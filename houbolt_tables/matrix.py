@@ -7,6 +7,11 @@ strip-averaged kernel (kernel-notes.md, normalwash form). For a grid with a
 symmetry plane the image of load strip j seen by strip i has offset
 ``i + j + 1``; symmetric motion adds it, antisymmetric motion subtracts it.
 
+A two-dimensional grid (:class:`houbolt_tables.Airfoil`) uses the
+infinite-span kernel instead: ``A_ij = 0.5 F2D(x_i - x_j, kappa, M) eps_j`` with
+``kappa = 2 k / ref_chord`` (omega / U per unit length), exact in closed form
+for M = 0 or k = 0 (eq 67) and from the 2-D table otherwise.
+
 Each distinct (X, n) pair is looked up once: a uniform grid repeats its
 offsets, so the lookups are far fewer than the matrix entries. Steady
 matrices (k = 0) use the closed form instead of the table: they are exact.
@@ -23,18 +28,20 @@ from numpy.typing import NDArray
 from houbolt_tables import _validate
 from houbolt_tables.geometry import BoxGrid
 from houbolt_tables.guidance import recommend_grid
+from houbolt_tables.kernel2d import singular_part
 from houbolt_tables.steady import steady_kbar
 from houbolt_tables.table import KernelTable
 
 __all__ = ["normalwash_matrix"]
 
 
-def _offsets(grid: BoxGrid, image: bool) -> tuple[NDArray, NDArray]:
-    """(X, n) of every receiving/loaded box pair, or of the loads' mirror images."""
+def _offsets(grid: BoxGrid, image: bool, rows: slice = slice(None)) -> tuple[NDArray, NDArray]:
+    """(X, n) of the receiving boxes ``rows`` and every loaded box, or of the loads'
+    mirror images."""
     lam = grid.strip_width
-    x = (grid.downwash_points[:, 0, None] - grid.load_points[None, :, 0]) / lam
+    x = (grid.downwash_points[rows, 0, None] - grid.load_points[None, :, 0]) / lam
     s = grid.strip
-    n = s[:, None] + s[None, :] + 1 if image else s[:, None] - s[None, :]
+    n = s[rows, None] + s[None, :] + 1 if image else s[rows, None] - s[None, :]
     return x, np.abs(n)
 
 
@@ -45,11 +52,21 @@ def _distinct(x: NDArray, n: NDArray) -> tuple[NDArray, NDArray, NDArray]:
     largest |X|, so that one sort of integers finds them.
     """
     quantum = np.max(np.abs(x)) * 2.0**-44  # levels within +-2^44, offset to stay positive
-    levels = np.round(x.ravel() / quantum).astype(np.int64) + 2**46
-    keys = (n.ravel().astype(np.int64) << 48) + levels
-    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
-    # Each distinct pair is looked up at the exact X of its first occurrence.
-    return x.ravel()[first], n.ravel()[first], inverse.ravel()
+    keys = np.round(x.ravel() / quantum).astype(np.int64)
+    keys += 2**46 + (n.ravel().astype(np.int64) << 48)
+    # np.unique's stable sort is not needed (any member of a group will do):
+    # the default sort and a scan of its runs take half the time.
+    order = np.argsort(keys)
+    keys = keys[order]
+    start = np.empty(len(keys), dtype=bool)
+    start[:1] = True
+    np.not_equal(keys[1:], keys[:-1], out=start[1:])
+    del keys
+    inverse = np.empty(len(order), dtype=np.intp)
+    inverse[order] = np.cumsum(start) - 1
+    first = order[start]
+    # Each distinct pair is looked up at the exact X of one of its occurrences.
+    return x.ravel()[first], n.ravel()[first], inverse
 
 
 def _lattice(grid: BoxGrid) -> tuple[NDArray, NDArray, NDArray] | None:
@@ -66,18 +83,49 @@ def _lattice(grid: BoxGrid) -> tuple[NDArray, NDArray, NDArray] | None:
     return strips, xl[0], xd[0]
 
 
+def _mirrored(grid: BoxGrid) -> bool:
+    """Whether a full-span grid is its own mirror image about y = 0, box by box: strips
+    -S .. S-1 in order, each with the same boxes as its mirror strip -s-1."""
+    strips = np.unique(grid.strip)
+    if grid.symmetric or grid.size % len(strips) or len(strips) % 2:
+        return False
+    shape = (len(strips), grid.size // len(strips))
+    rows = [
+        grid.strip.reshape(shape)[:, 0] + 0.5,
+        *(a.reshape(shape) for a in (grid.load_points[:, 0], grid.downwash_points[:, 0])),
+        grid.chords.reshape(shape),
+    ]
+    return bool(
+        np.all(grid.strip.reshape(shape) == strips[:, None])
+        and np.array_equal(rows[0], -rows[0][::-1])
+        and all(np.array_equal(r, r[::-1]) for r in rows[1:])
+    )
+
+
 def _plan(grid: BoxGrid, image: bool) -> tuple[NDArray, NDArray, NDArray]:
     """Distinct lookups (X, n) and, for every matrix entry, the index of its lookup.
 
     When every strip has the same boxes (a rectangular, unswept layout) an
     entry depends only on the pair of strips and the pair of chordwise
-    positions, so the distinct lookups are known without a search.
+    positions, so the distinct lookups are known without a search. Otherwise
+    the offsets are searched for repeats; a full-span grid that is its own
+    mirror image repeats every entry of its starboard rows in its port rows,
+    so only the starboard rows are searched.
     """
     lattice = _lattice(grid)
     if lattice is None:
-        x, n = _offsets(grid, image)
-        xs, ns, inverse = _distinct(x, n)
-        return xs, ns, inverse.reshape(x.shape)
+        if not _mirrored(grid):
+            x, n = _offsets(grid, image)
+            xs, ns, inverse = _distinct(x, n)
+            return xs, ns, inverse.reshape(x.shape)
+        # Port strips come first, then starboard.
+        xs, ns, inverse = _distinct(*_offsets(grid, image, slice(grid.size // 2, None)))
+        strips = len(np.unique(grid.strip))
+        m = grid.size // strips
+        index = np.empty((strips, m, strips, m), dtype=inverse.dtype)
+        index[strips // 2 :] = inverse.reshape(strips // 2, m, strips, m)
+        index[: strips // 2] = index[strips // 2 :][::-1, :, ::-1, :]
+        return xs, ns, index.reshape(grid.size, grid.size)
     strips, xl, xd = lattice
     m = len(xl)
     chord_x = ((xd[:, None] - xl[None, :]) / grid.strip_width).ravel()
@@ -102,7 +150,7 @@ def _check_domain(table: KernelTable, x: NDArray, n: NDArray, kappa: NDArray) ->
             f"the table's lower bound {dom['x'][0]:g}: use fewer spanwise strips (wider "
             "strips) or fewer chordwise boxes, so that boxes are not so slender"
         )
-    if np.any(small):
+    if np.any(small) and "x_bridge" not in dom:
         raise ValueError(
             f"a chordwise offset between different strips is {ax[small].min():.3g} strip "
             f"widths, below the table's lower bound {dom['x'][0]:g}: this table does not "
@@ -195,6 +243,10 @@ def normalwash_matrix(
         raise ValueError(f"ref_chord must be positive, got {ref_chord!r}")
     if antisymmetric and not grid.symmetric:
         raise ValueError("antisymmetric=True needs a grid with a symmetry plane (symmetric=True)")
+    _warn_if_coarse(grid, machs, ks, ref_chord)
+    if grid.two_dimensional:
+        out = _airfoil_matrices(grid, table, machs, 2.0 * ks / ref_chord)
+        return out[0, 0] if scalar else out
     lam = grid.strip_width
     kappas = 2.0 * ks * lam / ref_chord
     terms = [(1.0, _plan(grid, image=False))]
@@ -203,7 +255,6 @@ def normalwash_matrix(
     if np.any(kappas > 0):
         for _, (xs, ns, _) in terms:
             _check_domain(table, xs, ns, kappas)
-    _warn_if_coarse(grid, machs, ks, ref_chord)
     weight = 0.5 * grid.chords[None, :] / lam
     out = np.zeros((len(machs), len(kappas), grid.size, grid.size), dtype=complex)
     for sign, (xs, ns, index) in terms:
@@ -211,5 +262,28 @@ def normalwash_matrix(
             for b, kappa in enumerate(kappas):
                 # Steady: the closed form (eqs 45, 68) is exact and needs no table.
                 f = table.kbar(xs, ns, kappa, m) if kappa > 0 else steady_kbar(xs, ns, m)
-                out[a, b] += sign * f[index] * weight
+                # By blocks of rows: no temporary of the matrix's size.
+                for rows in range(0, grid.size, _ROWS_PER_BLOCK):
+                    part = slice(rows, rows + _ROWS_PER_BLOCK)
+                    out[a, b, part] += f[index[part]] * (sign * weight)
     return out[0, 0] if scalar else out
+
+
+_ROWS_PER_BLOCK = 128
+
+
+def _airfoil_matrices(
+    grid: BoxGrid, table: KernelTable, machs: NDArray, kappas: NDArray
+) -> NDArray[np.complex128]:
+    """Matrices of a two-dimensional grid, shape (len(machs), len(kappas), N, N)."""
+    x = grid.downwash_points[:, 0, None] - grid.load_points[None, :, 0]
+    xs, index = np.unique(x, return_inverse=True)
+    weight = 0.5 * grid.chords[None, :]
+    out = np.empty((len(machs), len(kappas), grid.size, grid.size), dtype=complex)
+    for a, m in enumerate(machs):
+        for b, kappa in enumerate(kappas):
+            # Steady or incompressible: the closed form is the whole kernel.
+            exact = kappa == 0 or m == 0
+            f = singular_part(xs, kappa, m) if exact else table.table2d.kbar2d(xs, kappa, m)
+            out[a, b] = f[index.reshape(x.shape)] * weight
+    return out

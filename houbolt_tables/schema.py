@@ -14,6 +14,11 @@ datasets (axes are HDF5 dimension scales, so xarray shows named dimensions)
     ``t_real``, ``t_imag`` (side, n, tau, sigma, u) float32: ``T`` at the nodes
     ``tau_wake`` (tau_wake,) float64, ``wake`` (n, tau_wake) float64: ``C_n`` on a
         finer uniform tau grid (it is one-dimensional, so it costs nothing)
+    ``n_bridge`` (nb,) int32, ``x_bridge`` (xb,) float64, ``bridge_real``,
+        ``bridge_imag`` (n_bridge, tau, sigma, x_bridge) float32 (since 1.1.0,
+        optional): ``T_bridge`` of :mod:`houbolt_tables.transform` for the
+        strips n = 1 .. n_max on uniform nodes of X through X = 0, where the
+        log|X| axis cannot go (attribute ``bridge_transform`` names it)
 
 root attributes
     ``format`` (``FORMAT_NAME``), ``format_version`` (semver), ``table_version``,
@@ -31,7 +36,8 @@ Strings are stored as fixed-length attributes and object headers in HDF5's
 1.10 format (which checksums them), so damage is detected, not followed.
 
 The reader refuses a file whose format major version, tabulated quantity or
-axis maps differ from its own.
+axis maps differ from its own. Minor versions add optional datasets: a 1.0
+file (no bridge) reads as a table whose domain leaves out |X| < x_min.
 """
 
 from __future__ import annotations
@@ -39,6 +45,7 @@ from __future__ import annotations
 import hashlib
 import json
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -46,8 +53,9 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 FORMAT_NAME = "houbolt-kbar-table"
-FORMAT_VERSION = "1.0.0"
+FORMAT_VERSION = "1.1.0"
 TRANSFORM = "phase-steady-wake-handover-v1"
+BRIDGE_TRANSFORM = "phase-steady-v1"
 KAPPA_COORDINATE = "asinh(kappa/kappa0) + kappa/kappa1"
 MACH_COORDINATE = "atanh(M)"
 CONVENTIONS = (
@@ -61,6 +69,9 @@ AUX_AXES = {"kappa": "tau", "mach": "sigma", "x_abs": "u"}
 DATA = ("t_real", "t_imag")
 WAKE_AXIS = "tau_wake"
 WAKE = "wake"
+BRIDGE_AXES = ("n_bridge", "tau", "sigma", "x_bridge")
+BRIDGE_DATA = ("bridge_real", "bridge_imag")
+BRIDGE = ("n_bridge", "x_bridge", *BRIDGE_DATA)
 CHECKED = (*AXES, *AUX_AXES, *DATA, WAKE_AXIS, WAKE)
 ATTRS_DIGEST = "attrs_sha256"
 REQUIRED_ATTRS = (
@@ -139,6 +150,17 @@ class TableContents:
     tau_wake: NDArray[np.float64]
     wake: NDArray[np.float64]  # (n, tau_wake)
     attrs: dict[str, Any]
+    x_bridge: NDArray[np.float64] | None = None
+    bridge: NDArray[np.complex64] | None = None  # (n_bridge = 1.., tau, sigma, x_bridge)
+
+    @property
+    def has_bridge(self) -> bool:
+        return self.bridge is not None
+
+    @property
+    def checked(self) -> tuple[str, ...]:
+        """Names of the datasets in the file, each with a checksum."""
+        return (*CHECKED, *BRIDGE) if self.has_bridge else CHECKED
 
     @property
     def kappa0(self) -> float:
@@ -150,7 +172,7 @@ class TableContents:
 
     def arrays(self) -> dict[str, NDArray]:
         """The datasets of the file, by name."""
-        return {
+        arrays = {
             "side": np.array([-1, 1], dtype=np.int8),
             "n": self.n.astype(np.int32),
             "tau": self.tau,
@@ -164,6 +186,14 @@ class TableContents:
             WAKE_AXIS: self.tau_wake,
             WAKE: self.wake,
         }
+        if self.has_bridge:
+            arrays.update(
+                n_bridge=np.arange(1, len(self.bridge) + 1, dtype=np.int32),
+                x_bridge=self.x_bridge,
+                bridge_real=self.bridge.real.astype(np.float32),
+                bridge_imag=self.bridge.imag.astype(np.float32),
+            )
+        return arrays
 
 
 def write(path, contents: TableContents) -> None:
@@ -184,15 +214,24 @@ def write(path, contents: TableContents) -> None:
         kappa_coordinate=KAPPA_COORDINATE,
         mach_coordinate=MACH_COORDINATE,
         conventions=CONVENTIONS,
-        data_sha256=json.dumps({k: array_digest(arrays[k]) for k in CHECKED}, sort_keys=True),
+        data_sha256=json.dumps(
+            {k: array_digest(arrays[k]) for k in contents.checked}, sort_keys=True
+        ),
     )
+    if contents.has_bridge:
+        attrs["bridge_transform"] = BRIDGE_TRANSFORM
     attrs[ATTRS_DIGEST] = attrs_digest(attrs)
     with h5py.File(path, "w", libver=("v110", "v110"), track_order=True) as f:
         for name in (*AXES, *AUX_AXES, WAKE_AXIS):
             f.create_dataset(name, data=arrays[name], track_times=False)
         for name in (*AXES, WAKE_AXIS):
             f[name].make_scale(name)
-        for name in DATA:
+        data = [(name, AXES) for name in DATA]
+        if contents.has_bridge:
+            for name in ("n_bridge", "x_bridge"):
+                f.create_dataset(name, data=arrays[name], track_times=False).make_scale(name)
+            data += [(name, BRIDGE_AXES) for name in BRIDGE_DATA]
+        for name, axes in data:
             dset = f.create_dataset(
                 name,
                 data=arrays[name],
@@ -203,7 +242,7 @@ def write(path, contents: TableContents) -> None:
                 fletcher32=True,
                 track_times=False,
             )
-            for i, axis in enumerate(AXES):
+            for i, axis in enumerate(axes):
                 dset.dims[i].attach_scale(f[axis])
         wake = f.create_dataset(WAKE, data=arrays[WAKE], fletcher32=True, track_times=False)
         wake.dims[0].attach_scale(f["n"])
@@ -238,6 +277,60 @@ def read(path) -> TableContents:
     FileNotFoundError
         If there is no file at ``path``.
     """
+    expected = {
+        "transform": TRANSFORM,
+        "kappa_coordinate": KAPPA_COORDINATE,
+        "mach_coordinate": MACH_COORDINATE,
+    }
+
+    def datasets(attrs: dict[str, Any]) -> tuple[str, ...]:
+        if "bridge_transform" in attrs:
+            expected["bridge_transform"] = BRIDGE_TRANSFORM
+            return (*CHECKED, *BRIDGE)
+        return CHECKED
+
+    attrs, arrays = read_checked(
+        path, FORMAT_NAME, FORMAT_VERSION, REQUIRED_ATTRS, expected, datasets
+    )
+    bridge = None
+    if "bridge_real" in arrays:
+        bridge = (arrays["bridge_real"] + 1j * arrays["bridge_imag"]).astype(np.complex64)
+    return TableContents(
+        n=arrays["n"],
+        u=arrays["u"],
+        tau=arrays["tau"],
+        sigma=arrays["sigma"],
+        values=(arrays["t_real"] + 1j * arrays["t_imag"]).astype(np.complex64),
+        tau_wake=arrays[WAKE_AXIS],
+        wake=arrays[WAKE],
+        attrs=attrs,
+        x_bridge=arrays.get("x_bridge"),
+        bridge=bridge,
+    )
+
+
+def read_checked(
+    path,
+    format_name: str,
+    format_version: str,
+    required: tuple[str, ...],
+    expected: dict[str, str],
+    datasets: Callable[[dict[str, Any]], tuple[str, ...]],
+) -> tuple[dict[str, Any], dict[str, NDArray]]:
+    """Open a table file of any of the package's formats and check it whole.
+
+    ``datasets(attrs)`` names the arrays to read (each must have its checksum
+    in ``data_sha256``, and nothing else may); ``expected`` holds attribute
+    values the reader insists on, compared after ``datasets`` was called.
+
+    Raises
+    ------
+    TableFormatError
+        If the file is not HDF5, carries another format tag or major version,
+        lacks a required attribute, or fails a checksum.
+    FileNotFoundError
+        If there is no file at ``path``.
+    """
     import h5py
 
     try:
@@ -249,8 +342,10 @@ def read(path) -> TableContents:
     try:
         with f:
             attrs = read_attrs(f)
-            _check_attrs(path, attrs)
-            arrays = {name: f[name][()] for name in CHECKED}
+            _check_format(path, attrs, format_name, format_version, required)
+            names = datasets(attrs)
+            _check_values(path, attrs, expected)
+            arrays = {name: f[name][()] for name in names}
     except TableFormatError:
         raise
     except Exception as exc:  # whatever a damaged file makes h5py raise
@@ -258,46 +353,43 @@ def read(path) -> TableContents:
             f"{path}: damaged or incomplete table ({type(exc).__name__}: {exc})"
         ) from exc
     digests = json.loads(attrs["data_sha256"])
-    for name in CHECKED:
-        if digests.get(name) != array_digest(arrays[name]):
+    if set(digests) != set(arrays):
+        raise TableFormatError(
+            f"{path}: damaged or incomplete table (checksums listed for {sorted(digests)}, "
+            f"datasets read {sorted(arrays)})"
+        )
+    for name in arrays:
+        if digests[name] != array_digest(arrays[name]):
             raise TableFormatError(f"{path}: checksum mismatch in dataset '{name}'")
-    return TableContents(
-        n=arrays["n"],
-        u=arrays["u"],
-        tau=arrays["tau"],
-        sigma=arrays["sigma"],
-        values=(arrays["t_real"] + 1j * arrays["t_imag"]).astype(np.complex64),
-        tau_wake=arrays[WAKE_AXIS],
-        wake=arrays[WAKE],
-        attrs=attrs,
-    )
+    return attrs, arrays
 
 
-def _check_attrs(path, attrs: dict[str, Any]) -> None:
-    """Refuse foreign, damaged, other-version or other-quantity attributes."""
-    if attrs.get("format") != FORMAT_NAME:
-        raise TableFormatError(f"{path}: not a houbolt-tables kernel table (no format tag)")
+def _check_format(
+    path, attrs: dict[str, Any], format_name: str, format_version: str, required: tuple[str, ...]
+) -> None:
+    """Refuse foreign, damaged or other-major-version attributes."""
+    if attrs.get("format") != format_name:
+        raise TableFormatError(f"{path}: not a houbolt-tables {format_name} file (no format tag)")
     version = str(attrs.get("format_version", "?"))
     match = re.fullmatch(r"(\d+)\.(\d+)\.(\d+)", version)
-    if match is None or int(match.group(1)) != int(FORMAT_VERSION.split(".")[0]):
+    if match is None or int(match.group(1)) != int(format_version.split(".")[0]):
         raise TableFormatError(
             f"{path}: table format version {version} cannot be read by this reader "
-            f"(format version {FORMAT_VERSION}); rebuild the table or use a matching package"
+            f"(format version {format_version}); rebuild the table or use a matching package"
         )
-    missing = sorted(set(REQUIRED_ATTRS) - set(attrs))
+    missing = sorted(set(required) - set(attrs))
     if missing:
         raise TableFormatError(f"{path}: damaged or incomplete table (no attribute {missing})")
     if attrs[ATTRS_DIGEST] != attrs_digest(attrs):
         raise TableFormatError(f"{path}: checksum mismatch in the file's attributes")
-    expected = {
-        "transform": TRANSFORM,
-        "kappa_coordinate": KAPPA_COORDINATE,
-        "mach_coordinate": MACH_COORDINATE,
-    }
+
+
+def _check_values(path, attrs: dict[str, Any], expected: dict[str, str]) -> None:
+    """Refuse a tabulated quantity or axis map this reader does not know."""
     for key, value in expected.items():
-        if attrs[key] != value:
+        if attrs.get(key) != value:
             raise TableFormatError(
-                f"{path}: the table's {key} is {attrs[key]!r}; this reader knows {value!r}"
+                f"{path}: the table's {key} is {attrs.get(key)!r}; this reader knows {value!r}"
             )
 
 

@@ -34,7 +34,7 @@ def steady_kbar(x: ArrayLike, n: ArrayLike, mach: ArrayLike) -> NDArray[np.float
     Parameters
     ----------
     x : array_like
-        Chordwise offset X = (x_downwash - x_load) / lambda, nonzero.
+        Chordwise offset X = (x_downwash - x_load) / lambda, nonzero for n = 0.
     n : array_like of int
         Strip offset (receiving minus loaded strip); F is even in n.
     mach : array_like
@@ -47,8 +47,8 @@ def steady_kbar(x: ArrayLike, n: ArrayLike, mach: ArrayLike) -> NDArray[np.float
         inputs: ``G(n + 1/2) - G(n - 1/2)`` for n != 0 and ``2 G(1/2)`` for
         n = 0, with ``G(Y) = (1/4pi) (-1/Y - sqrt(X^2 + beta^2 Y^2) / (X Y))``.
     """
-    x = _validate.offsets(x)
     n = np.abs(_validate.strips(n))
+    x = _validate.offsets(x, n)
     mach = _validate.machs(mach)
     return strip_average(x, n, 1.0 - mach**2)
 
@@ -61,10 +61,11 @@ def strip_average(x: NDArray, n: NDArray, beta2: NDArray) -> NDArray[np.float64]
     ``G(b) - G(a)`` (a, b = n -+ 1/2) is taken in the form
     ``(1/4pi)(1/a - 1/b)[1 + X (1/a + 1/b)/(S_a + S_b)]``, ``S_Y = R/Y``, whose
     bracket upstream is ``sum_Y beta^2/(S_Y + |X|/Y) / (S_a + S_b)``: nothing
-    cancels, at any |X| or n.
+    cancels, at any |X| or n, and X = 0 is allowed there.
     """
     x, n, beta2 = np.broadcast_arrays(x, n, beta2)
-    centre = 2.0 * _antiderivative(x, np.full(x.shape, 0.5), beta2)
+    # X = 0 is allowed off the load strip, where the centre form is not used.
+    centre = 2.0 * _antiderivative(np.where(n == 0, x, 1.0), np.full(x.shape, 0.5), beta2)
     a = np.where(n == 0, 0.5, n - 0.5)
     b = n + 0.5
     sa, sb = np.sqrt(x**2 / a**2 + beta2), np.sqrt(x**2 / b**2 + beta2)

@@ -21,6 +21,12 @@ kappa and M, which is what a table holds:
   (:mod:`houbolt_tables.steady`): positive on both sides, the size of what
   it divides.
 
+For n != 0 the kernel is smooth through X = 0, and tables hold it there
+(the "bridge", on uniform nodes of X) with only the phase and the steady
+kernel divided out, the same on both sides of the load:
+
+    T_bridge = F exp(-i phi) / Fs        (n != 0, |X| small)
+
 The functions take checked arrays (integer n >= 0) and accept -1 < M < 1, so
 that tables can pad their axes beyond M = 0; for kappa < 0 (the mirror image
 that pads the kappa axis), ``T(-kappa) = conj(T(kappa))``.
@@ -67,6 +73,18 @@ def encode(f, x, n, kappa, mach, wake) -> NDArray[np.complex128]:
 
 
 def decode(t, x, n, kappa, mach, wake) -> NDArray[np.complex128]:
-    """The kernel F from ``T`` (inverse of :func:`encode`)."""
+    """The kernel F from ``T`` (inverse of :func:`encode`; ``|rotate| = 1``)."""
     wake_part, rotate, scale = _parts(x, n, kappa, mach)
-    return t * scale / rotate + wake_part * wake
+    return t * scale * np.conj(rotate) + wake_part * wake
+
+
+def encode_bridge(f, x, n, kappa, mach) -> NDArray[np.complex128]:
+    """``T_bridge`` from the kernel ``f`` (n != 0; X = 0 allowed)."""
+    rotate = np.exp(-1j * acoustic_phase(x, n, kappa, mach))
+    return f * rotate / strip_average(x, n, 1.0 - mach**2)
+
+
+def decode_bridge(t, x, n, kappa, mach) -> NDArray[np.complex128]:
+    """The kernel F from ``T_bridge`` (inverse of :func:`encode_bridge`)."""
+    unrotate = np.exp(1j * acoustic_phase(x, n, kappa, mach))
+    return t * strip_average(x, n, 1.0 - mach**2) * unrotate

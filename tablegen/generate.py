@@ -37,21 +37,25 @@ _SPEC_FILE = "spec.json"
 
 
 def compute_chunk(spec: TableSpec, n: int, k_first: int) -> np.ndarray:
-    """Tabulated values ``T`` of one chunk: shape (2, kappa block, mach, x).
+    """Tabulated values of one chunk: shape (kappa block, mach, 2 len(u) + len(x_bridge)).
 
-    Every (kappa, M) row is one call of the direct kernel over all X nodes of
-    both signs, which shares the quadrature of the whole row.
+    Along the last axis: ``T`` at the X nodes upstream, then downstream, then
+    (for n != 0; NaN for n = 0) ``T_bridge`` at the bridge nodes. Every
+    (kappa, M) row is one call of the direct kernel over all of them, which
+    shares the quadrature of the whole row.
     """
     kappas = spec.kappa[k_first : k_first + spec.kappa_block]
     x_abs = np.exp(spec.u)
     x = np.concatenate([-x_abs, x_abs])
-    out = np.empty((2, len(kappas), len(spec.sigma), len(spec.u)), dtype=complex)
+    bridge = spec.x_bridge if n > 0 else np.empty(0)
+    out = np.full((len(kappas), len(spec.sigma), len(x) + len(spec.x_bridge)), np.nan, complex)
     for i, kappa in enumerate(kappas):
         wake = wake_constant(n, kappa)
         for j, mach in enumerate(spec.mach):
-            f = kbar_row(x, n, kappa, mach)
-            t = transform.encode(f, x, n, kappa, mach, wake)
-            out[:, i, j, :] = t.reshape(2, len(spec.u))
+            f = kbar_row(np.concatenate([x, bridge]), n, kappa, mach)
+            out[i, j, : len(x)] = transform.encode(f[: len(x)], x, n, kappa, mach, wake)
+            if len(bridge):
+                out[i, j, len(x) :] = transform.encode_bridge(f[len(x) :], bridge, n, kappa, mach)
     return out
 
 
@@ -155,14 +159,27 @@ def generate(
     parts = path.with_name(path.name + ".parts")
     _open_cache(parts, spec)
     values = np.empty(spec.shape, dtype=complex)
+    bridge = np.empty(spec.bridge_shape, dtype=complex)
+
+    def place(n: int, k: int, chunk: np.ndarray) -> None:
+        size = len(spec.u)
+        main = chunk[..., : 2 * size].reshape(*chunk.shape[:2], 2, size)
+        values[:, n, k : k + len(chunk)] = main.transpose(2, 0, 1, 3)
+        if n > 0 and spec.has_bridge:
+            bridge[n - 1, k : k + len(chunk)] = chunk[..., 2 * size :]
+
     missing = []
     for n, k in spec.chunks():
-        shape = (2, min(spec.kappa_block, spec.shape[2] - k), *spec.shape[3:])
+        shape = (
+            min(spec.kappa_block, spec.shape[2] - k),
+            len(spec.sigma),
+            2 * len(spec.u) + len(spec.x_bridge),
+        )
         cached = _load_chunk(_chunk_path(parts, n, k), shape)
         if cached is None:
             missing.append((n, k))
         else:
-            values[:, n, k : k + shape[1]] = cached
+            place(n, k, cached)
     total = len(spec.chunks())
     log.info(
         "%s: %d of %d chunks cached, %d to compute", path, total - len(missing), total, len(missing)
@@ -183,11 +200,12 @@ def generate(
             )
             for n, k, chunk in bar:
                 _save_atomic(_chunk_path(parts, n, k), chunk)
-                values[:, n, k : k + chunk.shape[1]] = chunk
+                place(n, k, chunk)
     # The pad below kappa = 0 mirrors the computed nodes: T(-kappa) = conj(T(kappa)).
     pad = spec.pad
     values[:, :, :pad] = np.conj(values[:, :, 2 * pad : pad : -1])
-    contents = _assemble(spec, values)
+    bridge[:, :pad] = np.conj(bridge[:, 2 * pad : pad : -1])
+    contents = _assemble(spec, values, bridge)
     tmp = path.with_name(path.name + ".tmp")
     schema.write(tmp, contents)
     os.replace(tmp, path)
@@ -198,7 +216,7 @@ def generate(
     return path
 
 
-def _assemble(spec: TableSpec, values: np.ndarray) -> schema.TableContents:
+def _assemble(spec: TableSpec, values: np.ndarray, bridge: np.ndarray) -> schema.TableContents:
     """File contents from the chunk values, with the measured interpolation error."""
     tau_wake = spec.tau_wake
     kappa_wake = schema.kappa_from_coordinate(tau_wake, spec.kappa0, spec.kappa1)
@@ -210,7 +228,12 @@ def _assemble(spec: TableSpec, values: np.ndarray) -> schema.TableContents:
         "interpolation": json.dumps(
             {
                 "scheme": "lagrange-uniform",
-                "order": {"u": spec.order, "tau": spec.order, "sigma": spec.order},
+                "order": {
+                    "u": spec.order,
+                    "tau": spec.order,
+                    "sigma": spec.order,
+                    "x_bridge": spec.order,
+                },
             },
             sort_keys=True,
         ),
@@ -227,6 +250,8 @@ def _assemble(spec: TableSpec, values: np.ndarray) -> schema.TableContents:
         tau_wake=tau_wake,
         wake=wake,
         attrs=attrs,
+        x_bridge=spec.x_bridge if spec.has_bridge else None,
+        bridge=bridge.astype(np.complex64) if spec.has_bridge else None,
     )
     attrs["interpolation_error"] = json.dumps(measure_error(KernelTable(contents), spec))
     return contents
@@ -249,16 +274,29 @@ def random_points(spec: TableSpec, count: int, seed: int) -> tuple[np.ndarray, .
     return x, n, kappa, mach
 
 
+def random_bridge_points(spec: TableSpec, count: int, seed: int) -> tuple[np.ndarray, ...]:
+    """Random (x, n, kappa, mach) with |x| <= x_min and n != 0: the bridge's domain."""
+    _, n, kappa, mach = random_points(spec, count, seed)
+    rng = np.random.default_rng(seed + 1)
+    return rng.uniform(-spec.x_min, spec.x_min, count), np.maximum(n, 1), kappa, mach
+
+
 def measure_error(table: KernelTable, spec: TableSpec, seed: int = 0) -> dict:
-    """Interpolation error of ``table`` against the direct kernel at random points."""
+    """Interpolation error of ``table`` against the direct kernel at random points
+    (and, with a bridge, as many again in the bridge's domain)."""
     points = random_points(spec, spec.check_points, seed)
     metric = error_metric(table.kbar(*points), kbar(*points))
     # Three digits: enough to state the accuracy, and the file's bytes do not
     # follow round-off changes in the lookup code.
-    return {
+    error = {
         "metric": "|F_table - F| / (|F| + 0.01)",
         "points": spec.check_points,
         "seed": seed,
         "max": float(f"{metric.max():.3g}"),
         "p99": float(f"{np.quantile(metric, 0.99):.3g}"),
     }
+    if spec.has_bridge:
+        points = random_bridge_points(spec, spec.check_points, seed)
+        metric = error_metric(table.kbar(*points), kbar(*points))
+        error["bridge_max"] = float(f"{metric.max():.3g}")
+    return error

@@ -50,10 +50,15 @@ class TableSpec:
         error against the direct kernel and stores it in the file.
     kappa_block : int
         kappa nodes per chunk of work (a chunk is one n and a kappa block).
+    bridge_nodes : int
+        For n != 0 the kernel is smooth through X = 0, where log|X| cannot go:
+        a second array (the bridge) holds those strips on uniform nodes
+        ``(i + 1/2) x_min / bridge_nodes`` of X, ``bridge_nodes`` on each
+        side of X = 0 within ``|X| <= x_min`` (plus ``pad`` beyond). 0: none.
     """
 
     name: str = "houbolt-kbar"
-    version: str = "1.0.0"
+    version: str = "1.1.0"
     x_min: float = 0.05
     x_max: float = 64.0
     x_nodes: int = 62
@@ -68,6 +73,7 @@ class TableSpec:
     wake_oversampling: int = 8
     check_points: int = 2000
     kappa_block: int = 8
+    bridge_nodes: int = 4
 
     def __post_init__(self) -> None:
         for f in fields(self):
@@ -90,6 +96,11 @@ class TableSpec:
                 raise ValueError(f"{name} must be at least order = {self.order}")
         if self.n_max < 0 or self.kappa_block < 1:
             raise ValueError("n_max must be >= 0 and kappa_block >= 1")
+        if self.bridge_nodes < 0 or (self.bridge_nodes and 2 * self.bridge_nodes < self.order):
+            raise ValueError(
+                f"bridge_nodes must be 0 (no bridge) or at least order/2 = {self.order // 2}, "
+                f"got {self.bridge_nodes}"
+            )
 
     @classmethod
     def default(cls) -> TableSpec:
@@ -160,6 +171,18 @@ class TableSpec:
         return self._axis(np.log(self.x_min), np.log(self.x_max), self.x_nodes)
 
     @property
+    def x_bridge(self) -> np.ndarray:
+        """Bridge nodes in X (both signs, X = 0 between two nodes); empty without a bridge."""
+        step = self.x_min / max(self.bridge_nodes, 1)
+        count = self.bridge_nodes + self.pad if self.bridge_nodes else 0
+        half = (np.arange(count) + 0.5) * step
+        return np.concatenate([-half[::-1], half])
+
+    @property
+    def has_bridge(self) -> bool:
+        return self.bridge_nodes > 0 and self.n_max > 0
+
+    @property
     def tau(self) -> np.ndarray:
         top = float(schema.kappa_coordinate(self.kappa_max, self.kappa0, self.kappa1))
         return self._axis(0.0, top, self.kappa_nodes)
@@ -186,17 +209,27 @@ class TableSpec:
     @property
     def domain(self) -> dict[str, list[float]]:
         """Bounds that lookups may use (the nodes extend beyond them)."""
-        return {
+        domain = {
             "x": [self.x_min, self.x_max],
             "n": [0, self.n_max],
             "kappa": [0.0, self.kappa_max],
             "mach": [0.0, self.mach_max],
         }
+        if self.has_bridge:
+            domain["x_bridge"] = [0.0, self.x_min]  # |X| there, for n != 0 only
+        return domain
 
     @property
     def shape(self) -> tuple[int, ...]:
         """Shape of the tabulated array (side, n, tau, sigma, u)."""
         return (2, self.n_max + 1, len(self.tau), len(self.sigma), len(self.u))
+
+    @property
+    def bridge_shape(self) -> tuple[int, ...]:
+        """Shape of the bridge array (n = 1..n_max, tau, sigma, x_bridge)."""
+        if not self.has_bridge:
+            return (0, len(self.tau), len(self.sigma), 0)
+        return (self.n_max, len(self.tau), len(self.sigma), len(self.x_bridge))
 
     def chunks(self) -> list[tuple[int, int]]:
         """Units of work: (n, first tau index) of ``kappa_block`` nodes with kappa >= 0.

@@ -612,7 +612,7 @@ GOOD_POINT = {"x": 1.0, "y": 0.5, "kappa": 0.5, "mach": 0.5}
         (tk.kernel, GOOD_POINT, "mach", math.nan),
         (tk.kernel, GOOD_POINT, "mach", 1.0),
         (tk.kernel, GOOD_POINT, "kappa", -1.0),
-        (tk.kbar_steady, {"x": 1.0, "n": 1, "mach": 0.5}, "x", 0.0),
+        (tk.kbar_steady, {"x": 1.0, "n": 0, "mach": 0.5}, "x", 0.0),
         (tk.kbar_steady, {"x": 1.0, "n": 1, "mach": 0.5}, "mach", 1.0),
         (tk.kbar_steady, {"x": 1.0, "n": 1, "mach": 0.5}, "n", 2.5),
         (tk.wake_constant, {"n": 0, "kappa": 0.5}, "kappa", -0.1),
@@ -693,3 +693,13 @@ def test_reference_xk1_series():
     with mpmath.workdps(60):
         expected = np.array([float(mpmath.mpf(v) * mpmath.besselk(1, v) - 1) for v in xs])
     _check_close("reference_xk1", got, expected, 1e-14, 0.0, {"x": np.array(xs)})
+
+
+def test_steady_kernel_through_x_zero_off_the_load_strip():
+    """For n != 0 the steady strip average is smooth through X = 0 (swept layouts put
+    downwash points abreast of loads): there it is (1/4pi)(1/(n - 1/2) - 1/(n + 1/2))."""
+    n = np.array([1, 2, 7, 64])
+    at_zero = tk.kbar_steady(0.0, n, 0.7)
+    np.testing.assert_allclose(at_zero, (1 / (n - 0.5) - 1 / (n + 0.5)) / (4 * np.pi), rtol=1e-15)
+    for side in (-1e-9, 1e-9):
+        np.testing.assert_allclose(tk.kbar_steady(side, n, 0.7), at_zero, rtol=1e-7)

@@ -29,17 +29,24 @@ def panelaero_grid(grid: BoxGrid) -> dict:
     return copy.deepcopy(grid.panelaero_aerogrid())
 
 
+# A tapered, swept wing: sheared boxes (Figure 13(c)) whose offsets do not repeat and
+# fall below the log|X| axis off the load strip (the table's bridge).
+SWEPT = Planform.trapezoid(1.0, 0.4, 1.0, sweep_le_deg=30.0)
+
+
 @pytest.mark.parametrize("mach", [0.0, 0.5])
-def test_steady_equals_vortex_lattice(table, mach):
-    grid = Planform.rectangle(1.0, 1.0).grid(4, 8)
+@pytest.mark.parametrize("wing", [Planform.rectangle(1.0, 1.0), SWEPT], ids=["rect", "swept"])
+def test_steady_equals_vortex_lattice(table, mach, wing):
+    grid = wing.grid(4, 8)
     a = normalwash_matrix(grid, table, mach=mach, k=0.0, ref_chord=1.0)
     vlm, _ = VLM.calc_Ajj(copy.deepcopy(panelaero_grid(grid)), mach)
     assert np.abs(a - vlm).max() <= 1e-10 * np.abs(vlm).max()
 
 
 @pytest.mark.parametrize("kappa", [0.25, 0.5])
-def test_oscillatory_against_doublet_lattice(table, kappa):
-    grid = Planform.rectangle(1.0, 2.0).grid(4, 8)
+@pytest.mark.parametrize("wing", [Planform.rectangle(1.0, 2.0), SWEPT], ids=["rect", "swept"])
+def test_oscillatory_against_doublet_lattice(table, kappa, wing):
+    grid = wing.grid(4, 8)
     lam = grid.strip_width
     a = normalwash_matrix(grid, table, mach=0.5, k=kappa / (2 * lam), ref_chord=1.0)
     pa = copy.deepcopy(panelaero_grid(grid))
@@ -54,8 +61,7 @@ def test_oscillatory_against_doublet_lattice(table, kappa):
 def test_symmetry_plane_equals_full_span(table):
     """Half span with its symmetry plane gives the full-span loads, for symmetric motion
     (images added) and antisymmetric motion such as rolling (images subtracted)."""
-    # Unswept and untapered: the shipped table has no |X| < 0.05 for n != 0.
-    wing = Planform.rectangle(1.2, 2.0)
+    wing = Planform.trapezoid(1.2, 0.6, 2.0, sweep_le_deg=25.0)
     chordwise = 3
     full, half = wing.grid(chordwise, 4), wing.grid(chordwise, 4, symmetric=True)
     # The half-grid box of each full-grid box, or of its mirror image.
@@ -94,9 +100,6 @@ def test_grid_outside_the_table_says_what_to_change(table):
     slender = Planform.rectangle(1.0, 1.0).grid(60, 1)  # quarter-chord spacing 0.008 strips
     with pytest.raises(ValueError, match="fewer spanwise strips"):
         normalwash_matrix(slender, table, mach=0.5, k=0.5, ref_chord=1.0)
-    swept = Planform.trapezoid(1.0, 0.4, 1.0, sweep_le_deg=30.0).grid(40, 20)
-    with pytest.raises(ValueError, match="between different strips"):
-        normalwash_matrix(swept, table, mach=0.5, k=0.5, ref_chord=1.0)
     many = Planform.rectangle(1.0, 10.0).grid(2, 40)  # 80 strips full span
     with pytest.raises(ValueError, match="strips"):
         normalwash_matrix(many, table, mach=0.5, k=0.1, ref_chord=1.0)
@@ -107,10 +110,11 @@ def test_grid_outside_the_table_says_what_to_change(table):
 
 
 @pytest.mark.parametrize("symmetric", [False, True])
-def test_matrix_is_its_definition(table, symmetric):
+@pytest.mark.parametrize("wing", [Planform.rectangle(1.0, 1.5), SWEPT], ids=["rect", "swept"])
+def test_matrix_is_its_definition(table, symmetric, wing):
     """Entry by entry A_ij = 0.5 F(X_ij, n_ij) eps_j / lambda (+- the image term),
     evaluated without the matrix's deduplication of repeated offsets."""
-    grid = Planform.rectangle(1.0, 1.5).grid(3, 4, symmetric=symmetric)
+    grid = wing.grid(3, 4, symmetric=symmetric)
     lam, mach, k = grid.strip_width, 0.4, 0.3
     kappa = 2 * k * lam / 1.0
     x = (grid.downwash_points[:, 0, None] - grid.load_points[None, :, 0]) / lam

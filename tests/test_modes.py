@@ -64,8 +64,8 @@ def test_slope_from_the_layout_converges_at_second_order():
 
 def test_generalized_forces_carry_the_lift_and_moment(table, wing_grid):
     """Q of the heave row is the lift, of the pitch row the moment about the axis."""
-    wing = Planform.rectangle(1.2, 1.5)
-    wing_grid, axis, c, area = wing.grid(5, 6), 0.3, 1.2, 2 * wing.area
+    wing = Planform.trapezoid(1.2, 0.6, 1.5, sweep_le_deg=20.0)
+    axis, c, area = 0.3, 1.2, 2 * wing.area
     aero = AeroMatrix(wing_grid, table, mach=0.5, k=0.3, ref_chord=c)
     modes = rigid_modes(wing_grid, x_axis=axis)
     q = aero.generalized_forces(modes)
@@ -81,7 +81,7 @@ def test_generalized_forces_carry_the_lift_and_moment(table, wing_grid):
 
 
 def test_half_span_generalized_forces_equal_full_span(table):
-    wing = Planform.rectangle(1.0, 2.0)
+    wing = Planform.trapezoid(1.0, 0.5, 2.0, sweep_le_deg=10.0)
     kwargs = dict(mach=0.6, k=0.4, ref_chord=1.0)
     full, half = wing.grid(4, 5), wing.grid(4, 5, symmetric=True)
     q_full = AeroMatrix(full, table, **kwargs).generalized_forces(
@@ -96,8 +96,7 @@ def test_half_span_generalized_forces_equal_full_span(table):
     np.testing.assert_allclose(q_full[:2, 2], 0.0, atol=1e-10 * abs(q_full[2, 2]))
 
 
-def test_generalized_forces_of_solve(table):
-    wing_grid = Planform.rectangle(1.0, 1.0).grid(4, 4)
+def test_generalized_forces_of_solve(table, wing_grid):
     modes = rigid_modes(wing_grid, x_axis=0.5)
     w = modes.downwash(0.2, 1.0)
     dcp = solve(wing_grid, table, w, mach=0.3, k=0.2, ref_chord=1.0)

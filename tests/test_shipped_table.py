@@ -30,7 +30,7 @@ def test_found_and_matches_manifest(table):
     entry = json.loads((path.parent / MANIFEST).read_text())["files"][DEFAULT_TABLE]
     assert file_sha256(path) == entry["sha256"]
     assert path.stat().st_size == entry["size"] <= 64 * 2**20
-    assert table.version == "1.0.0"
+    assert table.version == "1.1.0"
 
 
 def test_domain_is_the_default_spec(table):
@@ -40,6 +40,7 @@ def test_domain_is_the_default_spec(table):
         "n": (0.0, float(spec.n_max)),
         "kappa": (0.0, spec.kappa_max),
         "mach": (0.0, spec.mach_max),
+        "x_bridge": (0.0, spec.x_min),
     }
     assert TableSpec.from_json(table.attrs["spec"]) == spec
 
@@ -62,6 +63,22 @@ def test_accuracy_at_random_points(table):
     )
     stated = json.loads(table.attrs["interpolation_error"])["max"]
     assert stated <= 1e-5
+
+
+def test_bridge_accuracy_at_random_points(table):
+    """Off the load strip, |X| < 0.05 and X = 0 (swept and tapered layouts)."""
+    rng = np.random.default_rng(77)
+    count = 1200
+    x = np.concatenate([rng.uniform(-0.05, 0.05, count - 2), [-0.05, 0.05]])
+    n = rng.choice([-1, 1], count) * rng.integers(1, 65, count)
+    kappa = np.concatenate([rng.uniform(0, 2, count // 2), 2 * rng.uniform(0, 1, count // 2) ** 3])
+    mach = rng.uniform(0, 0.9, count)
+    exact = kbar(x, n, kappa, mach)
+    ratio = np.abs(table.kbar(x, n, kappa, mach) - exact) / (1e-5 * np.abs(exact) + 1e-7)
+    assert ratio.max() <= 1.0
+    at_zero = table.kbar(0.0, [1, 5, 64], 1.3, 0.85)
+    limit = kbar(1e-10, [1, 5, 64], 1.3, 0.85)
+    assert np.all(np.abs(at_zero - limit) <= 1e-5 * np.abs(limit) + 1e-7)
 
 
 def test_edges_of_the_domain(table):

@@ -153,9 +153,10 @@ def test_version_and_domain(ci_table, ci_spec):
     assert isinstance(ci_table, KernelTable)
     assert ci_table.version == ci_spec.version
     dom = ci_table.domain
-    assert set(dom) == {"x", "n", "kappa", "mach"}
+    assert set(dom) == {"x", "n", "kappa", "mach", "x_bridge"}
     expected = {
         "x": (ci_spec.x_min, ci_spec.x_max),
+        "x_bridge": (0.0, ci_spec.x_min),
         "n": (0.0, ci_spec.n_max),
         "kappa": (0.0, ci_spec.kappa_max),
         "mach": (0.0, ci_spec.mach_max),
@@ -226,6 +227,71 @@ def test_lookup_error_off_nodes_within_stored_max(ci_table, ci_spec):
     )
 
 
+def bridge_points(spec, count: int, seed: int) -> tuple[np.ndarray, ...]:
+    rng = np.random.default_rng(seed)
+    return (
+        rng.uniform(-spec.x_min, spec.x_min, count),
+        rng.choice([-1, 1], count) * rng.integers(1, spec.n_max + 1, count),
+        rng.uniform(0.0, spec.kappa_max, count),
+        rng.uniform(0.0, spec.mach_max, count),
+    )
+
+
+def test_bridge_error_within_stored_max(ci_table, ci_spec):
+    """Off the load strip, |X| < x_min (swept and tapered layouts) is looked up in the
+    bridge; its stored error describes 1000 independent random points there."""
+    stored = json.loads(ci_table.attrs["interpolation_error"])["bridge_max"]
+    points = bridge_points(ci_spec, 1000, 7)
+    exact = kernel.kbar(*points)
+    metric = np.abs(ci_table.kbar(*points) - exact) / (np.abs(exact) + 0.01)
+    assert 0 < metric.max() < 1.5 * stored
+    assert stored < 1e-3
+
+
+def test_bridge_is_continuous_through_x_zero(ci_table, ci_spec):
+    """At X = 0 (allowed for n != 0) the lookup is the kernel's limit from both sides,
+    and where the bridge hands over to the log|X| axis the two agree."""
+    for n in range(1, ci_spec.n_max + 1):
+        limit = 0.5 * (kernel.kbar(-1e-9, n, 0.6, 0.5) + kernel.kbar(1e-9, n, 0.6, 0.5))
+        at_zero = ci_table.kbar(0.0, n, 0.6, 0.5)
+        assert abs(at_zero - limit) < 1e-4 * (abs(limit) + 0.01), n
+        edge = ci_spec.x_min * np.array([-1.0, 1.0])
+        below = ci_table.kbar(edge * (1 - 1e-9), n, 0.6, 0.5)
+        at = ci_table.kbar(edge, n, 0.6, 0.5)
+        assert np.all(np.abs(below - at) < 2e-4 * (np.abs(at) + 0.01)), n
+
+
+def test_bridge_shared_frequency_path_equals_general_path(ci_table, ci_spec):
+    """A matrix looks up many (X, n) at one (kappa, M): that path interpolates the
+    table to (kappa, M) first; it must give the general path's numbers."""
+    x, n, _, _ = bridge_points(ci_spec, 200, 3)
+    x = np.concatenate([x, [0.0, 0.5, -2.0]])
+    n = np.concatenate([n, [1, 0, 2]])
+    shared = ci_table.kbar(x, n, 0.45, 0.35)
+    one_by_one = np.array([ci_table.kbar(a, b, 0.45, 0.35) for a, b in zip(x, n, strict=True)])
+    np.testing.assert_allclose(shared, one_by_one, rtol=1e-12, atol=1e-15)
+
+
+def test_table_without_bridge_refuses_small_x(tmp_path):
+    """A table built without a bridge (bridge_nodes = 0, as format 1.0 files are)
+    reads, and says |X| < x_min is outside it for every n."""
+    from tablegen.generate import generate
+    from tablegen.spec import TableSpec
+
+    spec = TableSpec(
+        name="nobridge", x_min=0.2, x_max=2.0, x_nodes=8, n_max=1, kappa_max=0.5,
+        kappa_nodes=6, mach_max=0.3, mach_nodes=6, check_points=20, bridge_nodes=0,
+    )  # fmt: skip
+    table = load_table(generate(spec, tmp_path / spec.filename, n_jobs=1, progress=False))
+    assert "x_bridge" not in table.domain
+    with h5py.File(tmp_path / spec.filename) as f:
+        assert "bridge_real" not in f and "bridge_transform" not in f.attrs
+    with pytest.raises(ValueError, match=r"\|x\| outside"):
+        table.kbar(0.1, 1, 0.2, 0.1)
+    with pytest.raises(ValueError, match="nonzero"):
+        table.kbar(0.0, 0, 0.2, 0.1)
+
+
 # --------------------------------------------------------------------------
 # 3. Broadcasting, shapes, evenness in n
 # --------------------------------------------------------------------------
@@ -272,7 +338,8 @@ def test_negative_n_is_even(ci_table, ci_spec):
 # 4. Outside the domain, bad input
 # --------------------------------------------------------------------------
 
-GOOD = {"x": 1.3, "n": 1, "kappa": 0.4, "mach": 0.3}
+# n = 0: small |x| is outside the domain on the load strip (the bridge serves n != 0 only).
+GOOD = {"x": 1.3, "n": 0, "kappa": 0.4, "mach": 0.3}
 
 
 def spec_bounds(spec) -> dict[str, tuple[float, float]]:
@@ -308,7 +375,7 @@ def test_domain_bounds_are_inside(ci_table, ci_spec):
         ("x", 8.5, "|x|", ("lo", "hi")),
         ("x", [-1.0, -9.0], "|x|", ("lo", "hi")),
         ("n", 4, "|n|", ("lo", "hi")),
-        ("n", [0, -4], "|n|", ("lo", "hi")),
+        ("n", [1, -4], "|n|", ("lo", "hi")),
         ("kappa", 1.2, "kappa", ("lo", "hi")),
         ("kappa", -0.1, "kappa", ("lo",)),  # below the domain is below kappa = 0 too
         ("mach", 0.65, "mach", ("lo", "hi")),
@@ -619,7 +686,9 @@ def test_unknown_interpolation_scheme_refused(ci_table_path, tmp_path):
     assert "cubic-spline" in str(assert_refused(path))
 
 
-@pytest.mark.parametrize("name", ["t_real", "t_imag", "wake", "u", "kappa", "n"])
+@pytest.mark.parametrize(
+    "name", ["t_real", "t_imag", "wake", "u", "kappa", "n", "bridge_imag", "x_bridge"]
+)
 def test_dataset_changed_in_place(ci_table_path, tmp_path, name):
     path = table_copy(ci_table_path, tmp_path)
     with h5py.File(path, "r+") as f:
@@ -632,7 +701,8 @@ def test_dataset_changed_in_place(ci_table_path, tmp_path, name):
 
 
 @pytest.mark.parametrize(
-    "attribute", ["format_version", "data_sha256", "interpolation", "domain", "kappa0"]
+    "attribute",
+    ["format_version", "data_sha256", "interpolation", "domain", "kappa0", "bridge_transform"],
 )
 def test_attribute_missing(ci_table_path, tmp_path, attribute):
     """An incomplete file (an attribute the reader needs deleted) is a TableFormatError
@@ -711,6 +781,17 @@ def test_plain_h5py_layout(ci_table_path, ci_spec):
         np.testing.assert_allclose(f["kappa"][()], ci_spec.kappa, rtol=1e-13, atol=1e-15)
         np.testing.assert_allclose(f["mach"][()], ci_spec.mach, rtol=1e-13, atol=1e-15)
         assert np.all(np.isfinite(f["t_real"][()])) and np.all(np.isfinite(f["t_imag"][()]))
+        # The bridge: strips 1..n_max on uniform X nodes through X = 0.
+        for name in ("bridge_real", "bridge_imag"):
+            dset = f[name]
+            assert dset.shape == ci_spec.bridge_shape
+            for i, axis in enumerate(("n_bridge", "tau", "sigma", "x_bridge")):
+                assert [s.name for s in dset.dims[i].values()] == [f"/{axis}"], (name, i)
+            assert np.all(np.isfinite(dset[()]))
+        assert np.array_equal(f["n_bridge"][()], np.arange(1, ci_spec.n_max + 1))
+        x_bridge = f["x_bridge"][()]
+        np.testing.assert_allclose(np.diff(x_bridge), ci_spec.x_min / ci_spec.bridge_nodes)
+        assert x_bridge[0] < -ci_spec.x_min and x_bridge[-1] > ci_spec.x_min
 
 
 def test_xarray_h5netcdf(ci_table_path, ci_spec):
@@ -729,6 +810,7 @@ def test_xarray_h5netcdf(ci_table_path, ci_spec):
         assert ds["mach"].dims == ("sigma",)
         assert ds["x_abs"].dims == ("u",)
         assert ds["wake"].dims == ("n", "tau_wake")
+        assert ds["bridge_real"].dims == ("n_bridge", "tau", "sigma", "x_bridge")
         # Label-based selection works on the named coordinates.
         cell = ds["t_real"].sel(side=1, n=2).isel(tau=3, sigma=4, u=5)
         with h5py.File(ci_table_path, "r") as f:

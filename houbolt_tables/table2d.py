@@ -1,0 +1,157 @@
+"""Opening the two-dimensional (Possio) kernel table and looking the kernel up in it."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from houbolt_tables import _validate, interp, schema2d, transform2d
+from houbolt_tables.kernel2d import singular_part
+from houbolt_tables.schema import TableFormatError
+from houbolt_tables.table import TableNotFoundError, _check_manifest, _shipped_directories
+
+DEFAULT_TABLE_2D = "houbolt-kbar2d-1.0.0.h5"
+
+__all__ = ["DEFAULT_TABLE_2D", "AirfoilKernelTable", "load_airfoil_table"]
+
+
+def default_airfoil_table_path(beside: Path | None = None) -> Path:
+    """The shipped 2-D table: in the folder ``beside`` (that of a 3-D table) if it
+    is there, else where the shipped tables live.
+
+    Raises
+    ------
+    TableNotFoundError
+        If no copy is found.
+    """
+    folders = ([beside] if beside is not None else []) + _shipped_directories()
+    for folder in folders:
+        if (folder / DEFAULT_TABLE_2D).is_file():
+            return folder / DEFAULT_TABLE_2D
+    searched = ", ".join(str(p) for p in folders)
+    raise TableNotFoundError(
+        f"the 2-D kernel table {DEFAULT_TABLE_2D} is not installed (searched {searched}); "
+        "build it with `make tables` or pass a path"
+    )
+
+
+def load_airfoil_table(
+    path: str | Path | None = None, *, verify: bool = True
+) -> AirfoilKernelTable:
+    """Open a 2-D (infinite-span, Possio) kernel table.
+
+    Parameters
+    ----------
+    path : str or Path, optional
+        A table file; by default the shipped one.
+    verify : bool
+        Check the file's SHA-256 against the manifest beside it (if listed).
+
+    Raises
+    ------
+    TableNotFoundError
+        If the file does not exist.
+    TableFormatError
+        If it is damaged, foreign, or of another format major version.
+    """
+    path = default_airfoil_table_path() if path is None else Path(path)
+    if not path.is_file():
+        raise TableNotFoundError(f"{path}: no such table file")
+    if verify:
+        _check_manifest(path)
+    return AirfoilKernelTable(schema2d.read(path), source=path)
+
+
+class AirfoilKernelTable:
+    """The tabulated 2-D kernel ``F2D(X; kappa, M)`` per unit span.
+
+    Parameters
+    ----------
+    contents : schema2d.AirfoilTableContents
+        The table's arrays and attributes (from :func:`load_airfoil_table`).
+    source : Path, optional
+        The file it came from, for messages.
+    """
+
+    def __init__(self, contents: schema2d.AirfoilTableContents, source: Path | None = None) -> None:
+        self._c = contents
+        self.source = source
+        scheme = json.loads(contents.attrs["interpolation"])
+        if scheme.get("scheme") != "lagrange-uniform" or scheme.get("below_q_min") != "constant":
+            raise TableFormatError(f"{source}: unknown interpolation scheme {scheme!r}")
+        self._order = scheme["order"]
+        self._axes = {
+            name: (float(v[0]), float(v[1] - v[0]), len(v))
+            for name, v in (("s", contents.s), ("u", contents.u))
+        }
+        self._q_min = float(contents.attrs["q_min"])
+        self._domain = json.loads(contents.attrs["domain"])
+
+    @property
+    def version(self) -> str:
+        """Version of the table's data."""
+        return str(self._c.attrs["table_version"])
+
+    @property
+    def attrs(self) -> dict:
+        """The file's attributes."""
+        return dict(self._c.attrs)
+
+    @property
+    def domain(self) -> dict[str, tuple[float, float]]:
+        """Bounds of ``|q| = kappa |X|`` and of the Mach number."""
+        return {k: (float(lo), float(hi)) for k, (lo, hi) in self._domain.items()}
+
+    def kbar2d(self, x: ArrayLike, kappa: ArrayLike, mach: ArrayLike) -> NDArray[np.complex128]:
+        """The 2-D kernel ``F2D`` per unit span by table lookup.
+
+        Parameters
+        ----------
+        x : array_like
+            Offset of the downwash point behind the load, nonzero (any length unit).
+        kappa : array_like
+            ``omega / U`` in the inverse unit, >= 0.
+        mach : array_like
+            0 <= M < 1, within :attr:`domain`.
+
+        Returns
+        -------
+        ndarray of complex
+            Broadcast shape of the arguments; exact (closed form) at M = 0 and
+            kappa = 0.
+
+        Raises
+        ------
+        ValueError
+            For invalid arguments, or ``kappa |x|`` or M beyond :attr:`domain`
+            (never extrapolated).
+        """
+        x = _validate.offsets(x)
+        kappa, mach = _validate.frequencies(kappa), _validate.machs(mach)
+        x, kappa, mach = np.broadcast_arrays(x, kappa, mach)
+        shape = x.shape
+        x, kappa, mach = (a.ravel() for a in (x, kappa, mach))
+        q = kappa * x
+        for name, values in (("kappa |x|", np.abs(q)), ("mach", mach)):
+            lo, hi = self.domain["q" if name != "mach" else "mach"]
+            if values.size and values.max() > hi * (1 + 1e-12):
+                raise ValueError(
+                    f"{name} outside the 2-D table's domain [{lo:g}, {hi:g}] (got up to "
+                    f"{values.max():g}); the table never extrapolates"
+                )
+        out = singular_part(x, kappa, mach)
+        table = (q != 0) & (mach > 0)
+        if np.any(table):
+            qt, mt = q[table], mach[table]
+            # Below q_min, T2 is constant to within the stored below_q_min error.
+            u = np.log(np.maximum(np.abs(qt), self._q_min))
+            stencils = [
+                interp.stencil(schema2d.mach_coordinate(mt), *self._axes["s"], self._order["s"]),
+                interp.stencil(u, *self._axes["u"], self._order["u"]),
+            ]
+            t = interp.tensor(self._c.values, (qt > 0).astype(np.intp), stencils)
+            out[table] = transform2d.decode(t, qt, mt) / x[table]
+        return out.reshape(shape)

@@ -56,7 +56,7 @@ class AeroMatrix:
 
         w = np.asarray(w_over_u, dtype=complex)
         if w.shape[0] != self.grid.size:
-            raise ValueError(f"w_over_U has {w.shape[0]} rows, the grid {self.grid.size} boxes")
+            raise ValueError(f"w/U has {w.shape[0]} rows, the grid {self.grid.size} boxes")
         return lu_solve(self._lu, w)
 
     def generalized_forces(self, modes: Modes) -> NDArray[np.complex128]:
@@ -95,23 +95,36 @@ def _whole(grid: BoxGrid) -> float:
     return 2.0 if grid.symmetric else 1.0
 
 
-def lift_coefficient(grid: BoxGrid, dcp: ArrayLike, ref_area: float) -> NDArray:
-    """``CL = sum(dCp area) / ref_area`` (the whole wing for a symmetric grid)."""
-    return _whole(grid) * np.tensordot(grid.areas, np.asarray(dcp), axes=(0, 0)) / ref_area
+def _area(grid: BoxGrid, ref_area: float | None) -> float:
+    return _whole(grid) * float(grid.areas.sum()) if ref_area is None else ref_area
+
+
+def lift_coefficient(grid: BoxGrid, dcp: ArrayLike, ref_area: float | None = None) -> NDArray:
+    """``CL = sum(dCp area) / ref_area`` (the whole wing for a symmetric grid).
+
+    ``ref_area`` defaults to the area of the boxes (both halves for a grid with a
+    symmetry plane; per unit span, the chord, for an airfoil).
+    """
+    return (
+        _whole(grid)
+        * np.tensordot(grid.areas, np.asarray(dcp), axes=(0, 0))
+        / _area(grid, ref_area)
+    )
 
 
 def moment_coefficient(
-    grid: BoxGrid, dcp: ArrayLike, ref_area: float, ref_chord: float, x_axis: float
+    grid: BoxGrid, dcp: ArrayLike, ref_area: float | None, ref_chord: float, x_axis: float
 ) -> NDArray:
     """Pitching moment about the axis x = ``x_axis``, nose up positive.
 
-    ``CM = sum(dCp area (x_axis - x_load)) / (ref_area ref_chord)``.
+    ``CM = sum(dCp area (x_axis - x_load)) / (ref_area ref_chord)``; ``ref_area``
+    None: the area of the boxes, as for :func:`lift_coefficient`.
     """
     arm = x_axis - grid.load_points[:, 0]
     return (
         _whole(grid)
         * np.tensordot(grid.areas * arm, np.asarray(dcp), axes=(0, 0))
-        / (ref_area * ref_chord)
+        / (_area(grid, ref_area) * ref_chord)
     )
 
 

@@ -88,3 +88,16 @@ def test_span_loading(table):
     assert np.all(np.diff(loading.real) < 0)  # falls towards the tip
     total = 2 * loading.sum() * grid.strip_width / (2 * wing.area)
     assert total == pytest.approx(lift_coefficient(grid, dcp, 2 * wing.area), rel=1e-12)
+
+
+def test_reference_area_defaults_to_the_whole_wing(table):
+    wing = Planform.trapezoid(1.0, 0.5, 1.5)
+    for symmetric in (False, True):
+        grid = wing.grid(3, 4, symmetric=symmetric)
+        dcp = solve(grid, table, -np.ones(grid.size), mach=0.2, k=0.1, ref_chord=1.0)
+        assert lift_coefficient(grid, dcp) == pytest.approx(
+            lift_coefficient(grid, dcp, 2 * wing.area), rel=1e-13
+        )
+        assert moment_coefficient(grid, dcp, None, 1.0, 0.25) == pytest.approx(
+            moment_coefficient(grid, dcp, 2 * wing.area, 1.0, 0.25), rel=1e-13
+        )

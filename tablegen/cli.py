@@ -10,24 +10,44 @@ import shutil
 import sys
 from pathlib import Path
 
-from houbolt_tables import load_table
+from houbolt_tables import load_table, schema2d
 from houbolt_tables.table import MANIFEST, TableNotFoundError, file_sha256
+from houbolt_tables.table2d import AirfoilKernelTable, load_airfoil_table
+from tablegen import generate2d
 from tablegen.generate import error_metric, generate, random_points
+from tablegen.generate2d import generate_airfoil
 from tablegen.kernel import kbar
+from tablegen.kernel2d import kbar2d
 from tablegen.spec import TableSpec
+from tablegen.spec2d import AirfoilTableSpec
 
 log = logging.getLogger("houbolt-tables")
 
 #: The specs whose tables ship in tables/ (``make tables`` rebuilds them).
-SHIPPED = (TableSpec.default,)
+SHIPPED = (TableSpec.default, AirfoilTableSpec.default)
+
+_NAMED_SPECS = {
+    "default": TableSpec.default,
+    "ci": TableSpec.ci,
+    "airfoil": AirfoilTableSpec.default,
+    "airfoil-ci": AirfoilTableSpec.ci,
+}
 
 
-def _spec(text: str) -> TableSpec:
-    if text == "default":
-        return TableSpec.default()
-    if text == "ci":
-        return TableSpec.ci()
-    return TableSpec.load(text)
+def _spec(text: str) -> TableSpec | AirfoilTableSpec:
+    if text in _NAMED_SPECS:
+        return _NAMED_SPECS[text]()
+    data = json.loads(Path(text).read_text())
+    kind = AirfoilTableSpec if "q_max" in data else TableSpec
+    return kind.from_json(json.dumps(data))
+
+
+def _build(spec, path: Path, n_jobs: int, backend: str = "loky", client=None) -> Path:
+    if isinstance(spec, AirfoilTableSpec):
+        if client is not None:
+            raise ValueError("the 2-D table takes seconds: build it locally (no --scheduler)")
+        return generate_airfoil(spec, path, n_jobs=n_jobs)
+    return generate(spec, path, n_jobs=n_jobs, backend=backend, client=client)
 
 
 def _cmd_generate(args: argparse.Namespace) -> int:
@@ -37,12 +57,27 @@ def _cmd_generate(args: argparse.Namespace) -> int:
         from distributed import Client
 
         client, backend = Client(args.scheduler), "dask"
-    generate(_spec(args.spec), args.out, n_jobs=args.jobs, backend=backend, client=client)
+    _build(_spec(args.spec), Path(args.out), args.jobs, backend, client)
     return 0
 
 
+def _open(path: str | None):
+    """The table at ``path`` (3-D or 2-D, by its format tag), or the shipped 3-D table."""
+    if path is not None and Path(path).is_file():
+        import h5py
+
+        try:
+            with h5py.File(path, "r") as f:
+                tag = f.attrs.get("format")
+        except OSError:
+            tag = None  # load_table reports the damage
+        if isinstance(tag, bytes) and tag.decode() == schema2d.FORMAT_NAME:
+            return load_airfoil_table(path)
+    return load_table(path)
+
+
 def _cmd_info(args: argparse.Namespace) -> int:
-    table = load_table(args.path)
+    table = _open(args.path)
     attrs = table.attrs
     print(f"file            {table.source} ({table.source.stat().st_size:,} bytes)")
     print(f"format          {attrs['format']} {attrs['format_version']}")
@@ -57,11 +92,16 @@ def _cmd_info(args: argparse.Namespace) -> int:
 
 
 def _cmd_verify(args: argparse.Namespace) -> int:
-    table = load_table(args.path)
-    spec = TableSpec.from_json(table.attrs["spec"])
+    table = _open(args.path)
     stated = json.loads(table.attrs["interpolation_error"])["max"]
-    points = random_points(spec, args.samples, seed=args.seed)
-    worst = float(error_metric(table.kbar(*points), kbar(*points)).max())
+    if isinstance(table, AirfoilKernelTable):
+        spec2d = AirfoilTableSpec.from_json(table.attrs["spec"])
+        points = generate2d.random_points(spec2d, args.samples, seed=args.seed)
+        worst = float(generate2d.relative_error(table.kbar2d(*points), kbar2d(*points)).max())
+    else:
+        spec = TableSpec.from_json(table.attrs["spec"])
+        points = random_points(spec, args.samples, seed=args.seed)
+        worst = float(error_metric(table.kbar(*points), kbar(*points)).max())
     print(
         f"{table.source}: checksums ok; worst error at {args.samples} random points "
         f"{worst:.3g} (stated {stated:.3g})"
@@ -89,7 +129,7 @@ def _cmd_build_shipped(args: argparse.Namespace) -> int:
     status = 0
     for make_spec in SHIPPED:
         spec = make_spec()
-        built = generate(spec, build / spec.filename, n_jobs=args.jobs)
+        built = _build(spec, build / spec.filename, args.jobs)
         entry = {"sha256": file_sha256(built), "size": built.stat().st_size}
         known = manifest["files"].get(spec.filename)
         target = folder / spec.filename
@@ -133,7 +173,11 @@ def build_parser() -> argparse.ArgumentParser:
         "  houbolt-tables generate --spec big.json --out big.h5 --scheduler tcp://host:8786",
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    gen.add_argument("--spec", default="default", help="default, ci, or a TableSpec JSON file")
+    gen.add_argument(
+        "--spec",
+        default="default",
+        help="default, ci, airfoil, airfoil-ci, or a TableSpec / AirfoilTableSpec JSON file",
+    )
     gen.add_argument("--out", required=True, help="table file to write")
     gen.add_argument("--jobs", type=int, default=-1, help="local workers (default: all cores)")
     gen.add_argument("--scheduler", help="address of a running Dask scheduler to compute on")

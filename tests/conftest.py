@@ -44,3 +44,13 @@ def ci_table_path(tmp_path_factory, ci_spec) -> Path:
 def ci_table(ci_table_path) -> KernelTable:
     """The session's table, loaded."""
     return load_table(ci_table_path)
+
+
+@pytest.fixture(scope="session")
+def airfoil_ci_path(tmp_path_factory) -> Path:
+    """``AirfoilTableSpec.ci()`` (the 2-D kernel) built once into a temporary folder."""
+    from tablegen.generate2d import generate_airfoil
+    from tablegen.spec2d import AirfoilTableSpec
+
+    spec = AirfoilTableSpec.ci()
+    return generate_airfoil(spec, tmp_path_factory.mktemp("airfoil_ci") / spec.filename, n_jobs=2)

@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from houbolt_tables.table import DEFAULT_TABLE, MANIFEST
+from houbolt_tables.table2d import DEFAULT_TABLE_2D
 
 ROOT = Path(__file__).resolve().parent.parent
 
@@ -33,8 +34,10 @@ def test_wheel_holds_the_tables_and_both_packages(wheel):
     assert "houbolt_tables/table.py" in names
     assert "tablegen/kernel.py" in names
     manifest = json.loads(zipfile.ZipFile(wheel).read(f"houbolt_tables/_tables/{MANIFEST}"))
-    info = zipfile.ZipFile(wheel).getinfo(f"houbolt_tables/_tables/{DEFAULT_TABLE}")
-    assert info.file_size == manifest["files"][DEFAULT_TABLE]["size"]
+    for table in (DEFAULT_TABLE, DEFAULT_TABLE_2D):
+        info = zipfile.ZipFile(wheel).getinfo(f"houbolt_tables/_tables/{table}")
+        assert info.file_size == manifest["files"][table]["size"]
+    assert set(manifest["files"]) == {DEFAULT_TABLE, DEFAULT_TABLE_2D}
 
 
 def test_installed_wheel_finds_its_default_table(wheel, tmp_path):
@@ -45,7 +48,8 @@ def test_installed_wheel_finds_its_default_table(wheel, tmp_path):
         "import houbolt_tables, json\n"
         "from houbolt_tables.table import default_table_path\n"
         "t = houbolt_tables.load_table()\n"
-        "print(json.dumps([str(default_table_path()), houbolt_tables.__file__, t.version]))\n"
+        "t2 = str(t.table2d.source)\n"
+        "print(json.dumps([str(default_table_path()), houbolt_tables.__file__, t.version, t2]))\n"
     )
     result = subprocess.run(
         [sys.executable, "-c", code],
@@ -55,6 +59,7 @@ def test_installed_wheel_finds_its_default_table(wheel, tmp_path):
         env={"PYTHONPATH": str(site), "PATH": "/usr/bin:/bin"},
         check=True,
     )
-    table_path, module, version = json.loads(result.stdout)
+    table_path, module, version, table2d = json.loads(result.stdout)
     assert table_path.startswith(str(site)) and module.startswith(str(site))
-    assert version == "1.0.0"
+    assert table2d.startswith(str(site))
+    assert version == "1.1.0"

@@ -1,0 +1,134 @@
+"""The 2-D (Possio) kernel table: lookup accuracy against the direct kernel, exact
+closed forms where they apply, domain and argument checks, damaged files, and how
+a 3-D table finds it."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+import pytest
+
+from houbolt_tables import TableFormatError, TableNotFoundError, load_table
+from houbolt_tables.kernel2d import singular_part
+from houbolt_tables.table2d import DEFAULT_TABLE_2D, load_airfoil_table
+from tablegen.generate2d import random_points, relative_error
+from tablegen.kernel2d import kbar2d
+from tablegen.spec2d import AirfoilTableSpec
+
+
+@pytest.fixture(scope="module")
+def ci2d(airfoil_ci_path):
+    return load_airfoil_table(airfoil_ci_path)
+
+
+@pytest.fixture(scope="module")
+def shipped2d():
+    return load_airfoil_table()
+
+
+def test_shipped_table_meets_1e_6(shipped2d):
+    """The issue's requirement: 1e-6 relative against the direct kernel, at 600
+    random points drawn independently of the generator's own check."""
+    spec = AirfoilTableSpec.from_json(shipped2d.attrs["spec"])
+    assert spec == AirfoilTableSpec.default() and shipped2d.version == "1.0.0"
+    points = random_points(spec, 600, seed=2026)
+    error = relative_error(shipped2d.kbar2d(*points), kbar2d(*points))
+    stored = json.loads(shipped2d.attrs["interpolation_error"])
+    assert error.max() < 1e-6 and stored["max"] < 1e-6 and stored["below_q_min"] < 1e-6
+    assert error.max() < 1.5 * stored["max"]
+
+
+def test_small_table_error_within_stored_max(ci2d):
+    spec = AirfoilTableSpec.ci()
+    points = random_points(spec, 1000, seed=5)
+    error = relative_error(ci2d.kbar2d(*points), kbar2d(*points))
+    stored = json.loads(ci2d.attrs["interpolation_error"])["max"]
+    assert 0 < error.max() < 1.5 * stored
+
+
+def test_below_q_min_the_limit_is_used(shipped2d):
+    """|kappa X| below q_min (low frequency): within the stored bound of the kernel."""
+    x = np.array([-0.3, 0.2, 0.7])
+    kappa = 1e-12
+    got, exact = shipped2d.kbar2d(x, kappa, 0.6), kbar2d(x, kappa, 0.6)
+    bound = json.loads(shipped2d.attrs["interpolation_error"])["below_q_min"]
+    assert np.all(relative_error(got, exact) <= bound)
+
+
+def test_closed_forms_where_exact(shipped2d):
+    x = np.array([-1.5, -0.2, 0.1, 2.0])
+    np.testing.assert_array_equal(shipped2d.kbar2d(x, 0.7, 0.0), singular_part(x, 0.7, 0.0))
+    beta = np.sqrt(1 - 0.8**2)
+    np.testing.assert_allclose(shipped2d.kbar2d(x, 0.0, 0.8), -beta / (2 * np.pi * x), rtol=1e-15)
+
+
+def test_broadcasting(shipped2d):
+    x = np.array([[-0.5], [0.25]])
+    got = shipped2d.kbar2d(x, [0.2, 1.0, 3.0], 0.5)
+    assert got.shape == (2, 3)
+    np.testing.assert_allclose(got, kbar2d(x, [0.2, 1.0, 3.0], 0.5), rtol=1e-8)
+
+
+@pytest.mark.parametrize(
+    ("args", "words"),
+    [
+        ((1.0, 40.0, 0.5), "kappa |x|"),
+        ((-20.0, 2.0, 0.5), "kappa |x|"),
+        ((1.0, 0.5, 0.95), "mach"),
+        ((0.0, 0.5, 0.5), "nonzero"),
+        ((np.nan, 0.5, 0.5), "finite"),
+        ((1.0, -0.5, 0.5), "kappa"),
+        ((1.0, 0.5, 1.0), "subsonic"),
+    ],
+)
+def test_bad_input(shipped2d, args, words):
+    with pytest.raises(ValueError, match=words.replace("|", r"\|")):
+        shipped2d.kbar2d(*args)
+
+
+def test_damaged_and_foreign_files(airfoil_ci_path, ci_table_path, tmp_path):
+    copy = tmp_path / "damaged.h5"
+    shutil.copyfile(airfoil_ci_path, copy)
+    with h5py.File(copy, "r+") as f:
+        f["t_imag"][0, 3, 5] += 1e-3
+    with pytest.raises(TableFormatError, match="checksum mismatch in dataset 't_imag'"):
+        load_airfoil_table(copy)
+    with pytest.raises(TableFormatError, match="houbolt-kbar2d-table"):
+        load_airfoil_table(ci_table_path)  # a 3-D table is not a 2-D one
+    with pytest.raises(TableFormatError, match="houbolt-kbar-table"):
+        load_table(airfoil_ci_path)  # nor the other way round
+    shutil.copyfile(airfoil_ci_path, copy)
+    with h5py.File(copy, "r+") as f:
+        f.attrs["format_version"] = np.bytes_(b"2.0.0")
+    with pytest.raises(TableFormatError, match=r"format version 2\.0\.0"):
+        load_airfoil_table(copy)
+    with pytest.raises(TableNotFoundError):
+        load_airfoil_table(tmp_path / "missing.h5")
+
+
+def test_a_3d_table_finds_the_2d_table_beside_it(ci_table_path, airfoil_ci_path, tmp_path):
+    folder = tmp_path / "pair"
+    folder.mkdir()
+    shutil.copyfile(ci_table_path, folder / "mine.h5")
+    table = load_table(folder / "mine.h5")
+    # None beside it: the shipped one.
+    assert table.table2d.source.name == DEFAULT_TABLE_2D
+    assert table.table2d.source.parent != folder
+    shutil.copyfile(airfoil_ci_path, folder / DEFAULT_TABLE_2D)
+    assert load_table(folder / "mine.h5").table2d.source.parent == folder
+
+
+def test_command_line_info_and_verify(airfoil_ci_path, repo_env):
+    run = [sys.executable, "-m", "tablegen.cli"]
+    info = subprocess.run([*run, "info", str(airfoil_ci_path)], env=repo_env, text=True,
+                          capture_output=True, check=True)  # fmt: skip
+    assert "houbolt-kbar2d-table 1.0.0" in info.stdout and "domain q" in info.stdout
+    verify = subprocess.run([*run, "verify", str(airfoil_ci_path), "--samples", "30"],
+                            env=repo_env, text=True, capture_output=True)  # fmt: skip
+    assert verify.returncode == 0, verify.stderr
+    assert "worst error at 30 random points" in verify.stdout

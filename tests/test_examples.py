@@ -96,3 +96,15 @@ def test_plot_without_matplotlib_says_so(tmp_path):
     assert done.returncode == 2  # argparse's usage error, before any work is done
     assert "--plot needs matplotlib" in done.stderr
     assert not (tmp_path / "x.png").exists()
+
+
+def test_readme_code_runs(repo_env):
+    """Every python block of the README runs as written."""
+    import re
+
+    blocks = re.findall(r"```python\n(.*?)```", (REPO / "README.md").read_text(), re.S)
+    assert len(blocks) >= 2
+    for block in blocks:
+        done = subprocess.run([sys.executable, "-c", block], env=repo_env, cwd=REPO,
+                              capture_output=True, text=True, timeout=120)  # fmt: skip
+        assert done.returncode == 0, done.stderr

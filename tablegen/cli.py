@@ -14,7 +14,7 @@ from houbolt_tables import load_table, schema2d
 from houbolt_tables.table import MANIFEST, TableNotFoundError, file_sha256
 from houbolt_tables.table2d import AirfoilKernelTable, load_airfoil_table
 from tablegen import generate2d
-from tablegen.generate import error_metric, generate, random_points
+from tablegen.generate import error_metric, generate, random_bridge_points, random_points
 from tablegen.generate2d import generate_airfoil
 from tablegen.kernel import kbar
 from tablegen.kernel2d import kbar2d
@@ -93,20 +93,30 @@ def _cmd_info(args: argparse.Namespace) -> int:
 
 def _cmd_verify(args: argparse.Namespace) -> int:
     table = _open(args.path)
-    stated = json.loads(table.attrs["interpolation_error"])["max"]
+    stated = json.loads(table.attrs["interpolation_error"])
+    checks = []  # (what, worst error, stated error)
     if isinstance(table, AirfoilKernelTable):
         spec2d = AirfoilTableSpec.from_json(table.attrs["spec"])
         points = generate2d.random_points(spec2d, args.samples, seed=args.seed)
-        worst = float(generate2d.relative_error(table.kbar2d(*points), kbar2d(*points)).max())
+        error = generate2d.relative_error(table.kbar2d(*points), kbar2d(*points))
+        checks.append(("random points", float(error.max()), stated["max"]))
     else:
         spec = TableSpec.from_json(table.attrs["spec"])
         points = random_points(spec, args.samples, seed=args.seed)
-        worst = float(error_metric(table.kbar(*points), kbar(*points)).max())
-    print(
-        f"{table.source}: checksums ok; worst error at {args.samples} random points "
-        f"{worst:.3g} (stated {stated:.3g})"
+        error = error_metric(table.kbar(*points), kbar(*points))
+        checks.append(("random points", float(error.max()), stated["max"]))
+        if "bridge_max" in stated:
+            points = random_bridge_points(spec, args.samples, seed=args.seed)
+            error = error_metric(table.kbar(*points), kbar(*points))
+            checks.append(("bridge points", float(error.max()), stated["bridge_max"]))
+    report = "; ".join(
+        f"worst error at {args.samples} {what} {worst:.3g} (stated {bound:.3g})"
+        for what, worst, bound in checks
     )
-    return 0 if worst <= stated * 1.5 else 1
+    print(f"{table.source}: checksums ok; {report}")
+    # The stated figure is the worst of thousands of points; 1.5 x leaves room for
+    # a new sample's luck without letting a damaged or misread table pass.
+    return 0 if all(worst <= 1.5 * bound for _, worst, bound in checks) else 1
 
 
 def _manifest(folder: Path) -> dict:

@@ -52,9 +52,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from houbolt_tables import transform
+
 FORMAT_NAME = "houbolt-kbar-table"
 FORMAT_VERSION = "1.1.0"
-TRANSFORM = "phase-steady-wake-handover-v1"
+TRANSFORM = transform.CURRENT  # the one written; a reader knows transform.HANDOVERS
 BRIDGE_TRANSFORM = "phase-steady-v1"
 KAPPA_COORDINATE = "asinh(kappa/kappa0) + kappa/kappa1"
 MACH_COORDINATE = "atanh(M)"
@@ -277,13 +279,14 @@ def read(path) -> TableContents:
     FileNotFoundError
         If there is no file at ``path``.
     """
-    expected = {
-        "transform": TRANSFORM,
-        "kappa_coordinate": KAPPA_COORDINATE,
-        "mach_coordinate": MACH_COORDINATE,
-    }
+    expected = {"kappa_coordinate": KAPPA_COORDINATE, "mach_coordinate": MACH_COORDINATE}
 
     def datasets(attrs: dict[str, Any]) -> tuple[str, ...]:
+        if attrs["transform"] not in transform.HANDOVERS:
+            raise TableFormatError(
+                f"{path}: the table's transform is {attrs['transform']!r}; this reader "
+                f"knows {sorted(transform.HANDOVERS)}"
+            )
         if "bridge_transform" in attrs:
             expected["bridge_transform"] = BRIDGE_TRANSFORM
             return (*CHECKED, *BRIDGE)

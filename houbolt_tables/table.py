@@ -13,7 +13,7 @@ from numpy.typing import ArrayLike, NDArray
 from houbolt_tables import _validate, interp, schema, transform
 from houbolt_tables.schema import TableFormatError
 
-DEFAULT_TABLE = "houbolt-kbar-1.1.0.h5"
+DEFAULT_TABLE = "houbolt-kbar-1.2.0.h5"
 MANIFEST = "MANIFEST.json"
 
 __all__ = ["DEFAULT_TABLE", "KernelTable", "TableFormatError", "TableNotFoundError", "load_table"]
@@ -123,6 +123,8 @@ class KernelTable:
         if scheme.get("scheme") != "lagrange-uniform":
             raise TableFormatError(f"{source}: unknown interpolation scheme {scheme!r}")
         self._order = scheme["order"]
+        # Contents not yet written (the generator's own check) are of the current version.
+        self._handover = transform.HANDOVERS[contents.attrs.get("transform", transform.CURRENT)]
         self._axes = {
             name: (float(v[0]), float(v[1] - v[0]), len(v))
             for name, v in (("u", contents.u), ("tau", contents.tau), ("sigma", contents.sigma))
@@ -254,7 +256,7 @@ class KernelTable:
             t = interp.tensor(values, lead, [*_take(kappa_stencils, far), u_stencil])
             wake = self._wake(tau if plane is not None else tau[far], nf)
             kf, mf = (kappa, mach) if plane is not None else (kappa[far], mach[far])
-            out[far] = transform.decode(t, xf, nf, kf, mf, wake)
+            out[far] = transform.decode(t, xf, nf, kf, mf, wake, self._handover)
         if np.any(near):
             xn, nn = x[near], n[near]
             x_stencil = interp.stencil(xn, *self._axes["x_bridge"], self._order["x_bridge"])

@@ -269,7 +269,8 @@ def random_points(spec: TableSpec, count: int, seed: int) -> tuple[np.ndarray, .
     x = np.exp(rng.uniform(np.log(spec.x_min), np.log(spec.x_max), count))
     x *= rng.choice([-1.0, 1.0], count)
     n = rng.integers(0, spec.n_max + 1, count)
-    kappa = spec.kappa_max * rng.uniform(0, 1, count) ** 2  # more points at small kappa
+    # Half uniform in kappa, half crowding kappa -> 0 where the log terms live.
+    kappa = spec.kappa_max * rng.uniform(0, 1, count) ** np.where(np.arange(count) % 2, 2, 1)
     mach = rng.uniform(0, spec.mach_max, count)
     return x, n, kappa, mach
 

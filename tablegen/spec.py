@@ -58,7 +58,7 @@ class TableSpec:
     """
 
     name: str = "houbolt-kbar"
-    version: str = "1.1.0"
+    version: str = "1.2.0"
     x_min: float = 0.05
     x_max: float = 64.0
     x_nodes: int = 62
@@ -71,7 +71,7 @@ class TableSpec:
     mach_nodes: int = 21
     order: int = 6
     wake_oversampling: int = 8
-    check_points: int = 2000
+    check_points: int = 4000
     kappa_block: int = 8
     bridge_nodes: int = 4
 
@@ -106,8 +106,10 @@ class TableSpec:
     def default(cls) -> TableSpec:
         """The shipped table: 0.05 <= |X| <= 64, n = 0..64, kappa <= 2, M <= 0.9.
 
-        Builds in about 100 s on 2 cores into 56.7 MiB (``make bench``); worst
-        interpolation error 2.3e-6 of ``|F| + 0.01`` at 2000 random points.
+        Builds in about 2 minutes on 2 cores (4.7 minutes with other work
+        running) into 62.3 MiB; worst interpolation error 2.67e-6 of
+        ``|F| + 0.01`` at 4000 random points, 2.3e-6 in the bridge (stored in the
+        file as ``interpolation_error``).
         """
         return cls()
 
@@ -125,6 +127,7 @@ class TableSpec:
             mach_max=0.6,
             mach_nodes=8,
             kappa_block=4,
+            check_points=1000,
         )
 
     @classmethod

@@ -62,4 +62,4 @@ def test_installed_wheel_finds_its_default_table(wheel, tmp_path):
     table_path, module, version, table2d = json.loads(result.stdout)
     assert table_path.startswith(str(site)) and module.startswith(str(site))
     assert table2d.startswith(str(site))
-    assert version == "1.1.0"
+    assert version == "1.2.0"

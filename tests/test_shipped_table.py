@@ -16,7 +16,7 @@ import pytest
 from houbolt_tables import load_table
 from houbolt_tables.table import DEFAULT_TABLE, MANIFEST, default_table_path, file_sha256
 from tablegen import TableSpec
-from tablegen.kernel import kbar
+from tablegen.kernel import kbar, kbar_row
 
 
 @pytest.fixture(scope="module")
@@ -30,7 +30,7 @@ def test_found_and_matches_manifest(table):
     entry = json.loads((path.parent / MANIFEST).read_text())["files"][DEFAULT_TABLE]
     assert file_sha256(path) == entry["sha256"]
     assert path.stat().st_size == entry["size"] <= 64 * 2**20
-    assert table.version == "1.1.0"
+    assert table.version == "1.2.0"
 
 
 def test_domain_is_the_default_spec(table):
@@ -79,6 +79,19 @@ def test_bridge_accuracy_at_random_points(table):
     at_zero = table.kbar(0.0, [1, 5, 64], 1.3, 0.85)
     limit = kbar(1e-10, [1, 5, 64], 1.3, 0.85)
     assert np.all(np.abs(at_zero - limit) <= 1e-5 * np.abs(limit) + 1e-7)
+
+
+def test_downstream_wake_tail_at_high_kappa(table):
+    """The hard point of table 1.1.0 (transform v1): n = 2-3 downstream, X 4-21,
+    kappa 1.5-2, low M, where the wake term's tail oscillates faster than the log|X|
+    nodes resolve (2.8e-5 there). Dense rows, 1e-5 relative with a 1e-7 floor."""
+    x = np.linspace(2.0, 30.0, 400)
+    for n in (1, 2, 3, 4):
+        for kappa in (1.5, 1.8, 2.0):
+            for mach in (0.0, 0.3):
+                exact = kbar_row(x, n, kappa, mach)
+                error = np.abs(table.kbar(x, n, kappa, mach) - exact)
+                assert np.all(error <= 1e-5 * np.abs(exact) + 1e-7), (n, kappa, mach)
 
 
 def test_edges_of_the_domain(table):

@@ -678,6 +678,22 @@ def test_other_tabulated_quantity_refused(ci_table_path, tmp_path):
     assert "phase-steady-v0" in message
 
 
+def test_recorded_transform_version_is_the_one_decoded(ci_table_path, ci_table, tmp_path):
+    """Tables of the first version (hand-over at 0.7 n) still read, decoded with their
+    own hand-over: relabelling a current file as v1 moves its numbers exactly where
+    the two hand-overs differ (downstream, n != 0) and nowhere else."""
+    assert ci_table.attrs["transform"] == "phase-steady-wake-handover-v2"
+    path = table_copy(ci_table_path, tmp_path)
+    rewrite_attrs(path, transform="phase-steady-wake-handover-v1")
+    relabelled = load_table(path)
+    x = np.array([-3.0, -0.5, 0.5, 1.0, 3.0])
+    for n in (0, 1, 2):
+        same = np.isclose(relabelled.kbar(x, n, 0.6, 0.4), ci_table.kbar(x, n, 0.6, 0.4),
+                          rtol=1e-12, atol=0)  # fmt: skip
+        expected = (x < 0) | (n == 0)
+        assert np.array_equal(same, expected), n
+
+
 def test_unknown_interpolation_scheme_refused(ci_table_path, tmp_path):
     path = table_copy(ci_table_path, tmp_path)
     with h5py.File(path, "r") as f:

@@ -36,18 +36,26 @@ which an oscillatory-weight quadrature is not reliable at tight tolerance).
 
 Accuracy
 --------
-Against an independent 30-digit mpmath evaluation of the definition
-(``tests/data/possio_kernel_mpmath.csv``): ``|kbar2d - F2D| <= 1e-13 (|F2D| + kappa)``
-over 1e-5 <= |kappa X| <= 64, 0.1 <= M <= 0.95 (the target is 1e-10). At M = 0 or
-kappa = 0 the remainder is exactly zero. A row of 400 X values costs a few milliseconds
-to some tens of milliseconds (more for M near 1, where the upstream wavelength
-``2 pi (1 - M) / kappa`` is short).
+Against an independent 30-digit mpmath evaluation of the definition at 35 points
+(``tests/data/possio_kernel_mpmath.csv``; 1e-5 <= |kappa X| <= 64, 0.05 <= kappa <= 20,
+0.1 <= M <= 0.95): ``|kbar2d - F2D| <= 1.3e-15 (|F2D| + kappa)`` and ``<= 2e-12 |F2D|``
+(the latter upstream, where ``|F2D|`` is ~1e-5 kappa); the target is 1e-10. Doubling
+every quadrature order changes a row by <= 1e-15 (|F2D| + kappa) up to M = 0.95
+(4e-15 at M = 0.99). At M = 0 or kappa = 0 the remainder is exactly zero. A row of 400
+X values with |kappa X| <= 64 costs 2-5 ms; the cost grows with the span of kappa X
+over the upstream wavelength ``2 pi (1 - M)``.
 
 Far field (checked numerically, see ``tests/test_kernel2d.py``):
-``e^{i kappa X} F2D -> -kappa/2`` as X -> +inf for every M; beyond that wake term
-``F2D ~ -((1 + M)/4) sqrt(2M/(pi kappa)) e^{3 pi i/4} X^{-3/2} e^{-i kappa M X/(1+M)}``
-downstream and ``F2D ~ -((1 - M)/4) sqrt(2M/(pi kappa)) e^{3 pi i/4} |X|^{-3/2}
-e^{i kappa M X/(1-M)}`` upstream (M > 0; at M = 0 both are ``-i/(2 pi kappa X^2)``).
+``e^{i kappa X} F2D -> -kappa/2`` as X -> +inf for every M (exactly: the finite-part
+Fourier transform of ``H1^(2)(mu |xi|)/|xi|`` at ``a`` is ``-2i sqrt(a^2 - mu^2)/mu``,
+and ``sqrt(a^2 - mu^2) = kappa/beta``). Beyond the wake term, for M > 0,
+
+    X -> +inf:  F2D + (kappa/2) e^{-i kappa X} ~ c (1 + M) X^{-3/2} e^{-i kappa M X/(1+M)},
+    X -> -inf:  F2D ~ c (1 - M) |X|^{-3/2} e^{+i kappa M X/(1-M)},
+    c = -(1/4) sqrt(2M/(pi kappa)) e^{3 pi i/4},
+
+both with relative corrections O(1/(kappa X)); at M = 0 both are ``-i/(2 pi kappa X^2)``
+(non-uniform in M: the |X|^{-3/2} law sets in where ``mu |X| >> 1``).
 """
 
 from __future__ import annotations
@@ -206,9 +214,12 @@ def remainder_row(x: ArrayLike, kappa: float, mach: float) -> NDArray[np.complex
     Raises
     ------
     ValueError
-        If an argument is NaN or infinite, x = 0, kappa < 0 or M is outside [0, 1).
+        If an argument is NaN or infinite, x = 0, kappa < 0, M is outside [0, 1), or
+        kappa or M is not a scalar.
     """
     x = _validate.offsets(x)
+    if np.ndim(kappa) != 0 or np.ndim(mach) != 0:
+        raise ValueError("remainder_row takes scalar kappa and mach (see remainder)")
     kappa = float(_validate.frequencies(kappa))
     mach = float(_validate.machs(mach))
     out = np.zeros(x.shape, dtype=complex)

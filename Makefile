@@ -5,7 +5,7 @@ VENV   := .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed
 
-.PHONY: tables test lint bench clean-venv
+.PHONY: tables test lint bench validate clean-venv
 
 $(STAMP): pyproject.toml
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -25,6 +25,10 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/ruff format --check .
+
+## validate: regenerate docs/validation.md and its figures from the code (a few minutes)
+validate: $(STAMP)
+	$(PY) docs/validate.py
 
 ## bench: speed and size benchmarks (a few minutes), written to bench/results.json
 bench: $(STAMP)

@@ -17,6 +17,7 @@ from panelaero import DLM, VLM
 from houbolt_tables import load_table
 from houbolt_tables.geometry import BoxGrid, Planform
 from houbolt_tables.matrix import normalwash_matrix
+from tablegen.kernel import kbar
 
 
 @pytest.fixture(scope="module")
@@ -56,6 +57,27 @@ def test_oscillatory_against_doublet_lattice(table, kappa, wing):
     assert rel[~same].max() <= 1e-3
     # On the load strip the two differ at the percent level, growing with kappa.
     assert 1e-3 < rel[same].max() < 3e-2
+
+
+@pytest.mark.parametrize("kappa", [0.25, 0.5])
+def test_same_strip_difference_is_the_doublet_lattice(table, kappa):
+    """On the load strip our entries are the exact strip average (direct quadrature,
+    no table) to the table's accuracy, while the doublet lattice's entries depart from
+    it by 0.3-1 %: the difference between the two codes there is the doublet lattice's
+    spanwise fit of the kernel, not ours."""
+    grid = Planform.rectangle(1.0, 2.0).grid(4, 8)
+    lam = grid.strip_width
+    a = normalwash_matrix(grid, table, mach=0.5, k=kappa / (2 * lam), ref_chord=1.0)
+    pa = copy.deepcopy(panelaero_grid(grid))
+    dlm = VLM.calc_Ajj(copy.deepcopy(pa), 0.5)[0] + DLM.calc_Ajj(pa, 0.5, kappa / lam, "quartic")
+    same = grid.strip[:, None] == grid.strip[None, :]
+    x = (grid.downwash_points[:, 0, None] - grid.load_points[None, :, 0]) / lam
+    exact = 0.5 * kbar(x[same], 0, kappa, 0.5) * np.broadcast_to(grid.chords, x.shape)[same] / lam
+    ours = np.abs(a[same] - exact) / np.abs(exact)
+    theirs = np.abs(dlm[same] - exact) / np.abs(exact)
+    assert ours.max() < 2e-5
+    assert 2e-3 < theirs.max() < 2e-2
+    assert ours.max() < 1e-2 * theirs.max()
 
 
 def test_symmetry_plane_equals_full_span(table):

@@ -12,8 +12,9 @@ same on any machine:
   (the generator's access pattern, which shares one quadrature per row);
 * assembly: ``normalwash_matrix`` of full-span rectangular and tapered swept
   wings, N = 100 to 6,400 boxes, at M = 0.5, k = 0.5, against panelaero's
-  ``VLM.calc_Ajj + DLM.calc_Ajj(quartic)`` (up to 1,600 boxes; all sizes with
-  ``--full``), with the peak memory of the assembly;
+  ``VLM.calc_Ajj + DLM.calc_Ajj(quartic)`` (up to 1,600 boxes; 3,600 with
+  ``--full``: at 6,400 its DLM needs more than 24 GiB), with the peak memory of
+  the assembly;
 * build: ``TableSpec.ci()`` with 2 workers, and with ``--full`` the default
   table with all cores (baseline: the serial time, estimated from twelve
   chunks drawn over the table; the build adds the final error check).
@@ -185,7 +186,8 @@ def main() -> None:
         results["lookup"] = {"table": which, **_lookups(table, spec)}
         results["direct_kernel"] = _direct(spec)
         if which == "default":
-            results["assembly"] = _assembly(table, 6400 if args.full else 1600)
+            # panelaero's DLM at 6,400 boxes needs more than this machine's 24 GiB.
+            results["assembly"] = _assembly(table, 3600 if args.full else 1600)
     Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
     print(json.dumps(results, indent=2))
 

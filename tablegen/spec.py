@@ -115,7 +115,7 @@ class TableSpec:
 
     @classmethod
     def ci(cls) -> TableSpec:
-        """A small table for tests: builds in about 2 s on 2 cores (0.3 MiB)."""
+        """A small table for tests: builds in 3-10 s on 2 cores (0.37 MiB)."""
         return cls(
             name="houbolt-kbar-ci",
             x_min=0.1,

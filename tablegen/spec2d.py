@@ -68,7 +68,7 @@ class AirfoilTableSpec:
         """The shipped 2-D table: kappa |X| <= 32, M <= 0.9.
 
         Builds in a few seconds on 2 cores into about 1 MiB; worst interpolation
-        error about 2e-8 relative at 4000 random points (stored in the file).
+        error 1.8e-9 relative at 4000 random points (stored in the file).
         """
         return cls()
 

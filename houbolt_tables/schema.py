@@ -293,7 +293,7 @@ def read(path) -> TableContents:
         return CHECKED
 
     attrs, arrays = read_checked(
-        path, FORMAT_NAME, FORMAT_VERSION, REQUIRED_ATTRS, expected, datasets
+        path, FORMAT_NAME, FORMAT_VERSION, REQUIRED_ATTRS, expected, datasets, (*CHECKED, *BRIDGE)
     )
     bridge = None
     if "bridge_real" in arrays:
@@ -319,12 +319,16 @@ def read_checked(
     required: tuple[str, ...],
     expected: dict[str, str],
     datasets: Callable[[dict[str, Any]], tuple[str, ...]],
+    known: tuple[str, ...] = (),
 ) -> tuple[dict[str, Any], dict[str, NDArray]]:
     """Open a table file of any of the package's formats and check it whole.
 
-    ``datasets(attrs)`` names the arrays to read (each must have its checksum
-    in ``data_sha256``, and nothing else may); ``expected`` holds attribute
-    values the reader insists on, compared after ``datasets`` was called.
+    ``datasets(attrs)`` names the arrays to read; each must have its checksum in
+    ``data_sha256``. Checksums of other datasets are allowed (a newer minor
+    version's additions) unless they name one of ``known``, the datasets this
+    reader knows but was not told to read (the file contradicts itself).
+    ``expected`` holds attribute values the reader insists on, compared after
+    ``datasets`` was called.
 
     Raises
     ------
@@ -356,7 +360,7 @@ def read_checked(
             f"{path}: damaged or incomplete table ({type(exc).__name__}: {exc})"
         ) from exc
     digests = json.loads(attrs["data_sha256"])
-    if set(digests) != set(arrays):
+    if not set(arrays) <= set(digests) or set(digests) - set(arrays) & set(known):
         raise TableFormatError(
             f"{path}: damaged or incomplete table (checksums listed for {sorted(digests)}, "
             f"datasets read {sorted(arrays)})"

@@ -156,7 +156,7 @@ def read(path) -> AirfoilTableContents:
     """
     expected = {"transform": TRANSFORM, "mach_coordinate": MACH_COORDINATE}
     attrs, arrays = read_checked(
-        path, FORMAT_NAME, FORMAT_VERSION, REQUIRED_ATTRS, expected, lambda _: CHECKED
+        path, FORMAT_NAME, FORMAT_VERSION, REQUIRED_ATTRS, expected, lambda _: CHECKED, CHECKED
     )
     return AirfoilTableContents(
         s=arrays["s"],

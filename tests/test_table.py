@@ -669,6 +669,29 @@ def test_newer_minor_version_is_read(ci_table_path, ci_table, ci_spec, tmp_path)
     assert np.array_equal(load_table(path).kbar(*points), ci_table.kbar(*points))
 
 
+def test_newer_minor_version_with_a_new_dataset_is_read(ci_table_path, ci_table, ci_spec, tmp_path):
+    """A later 1.x may add a checksummed dataset this reader does not know: it reads."""
+    major = schema.FORMAT_VERSION.split(".")[0]
+    path = table_copy(ci_table_path, tmp_path)
+    extra = np.arange(5.0)
+    with h5py.File(path, "r+") as f:
+        f.create_dataset("future_axis", data=extra)
+        digests = json.loads(schema.read_attrs(f)["data_sha256"])
+    digests["future_axis"] = schema.array_digest(extra)
+    rewrite_attrs(path, format_version=f"{major}.9.0", data_sha256=json.dumps(digests))
+    points = probe_points(ci_spec)
+    assert np.array_equal(load_table(path).kbar(*points), ci_table.kbar(*points))
+
+
+def test_bridge_checksums_without_its_attribute_refused(ci_table_path, tmp_path):
+    """Checksums of the bridge in a file that (re-signed) says it has none contradict."""
+    path = table_copy(ci_table_path, tmp_path)
+    with h5py.File(path, "r+") as f:
+        del f.attrs["bridge_transform"]
+        f.attrs[schema.ATTRS_DIGEST] = np.bytes_(schema.attrs_digest(schema.read_attrs(f)).encode())
+    assert "incomplete" in str(assert_refused(path))
+
+
 def test_other_tabulated_quantity_refused(ci_table_path, tmp_path):
     """``transform`` names the quantity the arrays hold; a reader that decodes another
     one gives wrong numbers, so a file of another transform must be refused."""

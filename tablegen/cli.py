@@ -51,13 +51,14 @@ def _build(spec, path: Path, n_jobs: int, backend: str = "loky", client=None) ->
 
 
 def _cmd_generate(args: argparse.Namespace) -> int:
-    client = None
-    backend = "loky"
-    if args.scheduler:
-        from distributed import Client
+    spec = _spec(args.spec)
+    if not args.scheduler:
+        _build(spec, Path(args.out), args.jobs)
+        return 0
+    from distributed import Client
 
-        client, backend = Client(args.scheduler), "dask"
-    _build(_spec(args.spec), Path(args.out), args.jobs, backend, client)
+    with Client(args.scheduler) as client:  # closed again when the build ends or fails
+        _build(spec, Path(args.out), args.jobs, "dask", client)
     return 0
 
 

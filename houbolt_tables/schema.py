@@ -96,6 +96,17 @@ REQUIRED_ATTRS = (
 )
 
 
+#: How the data arrays of both table formats are stored: compressed, each chunk
+#: checksummed, no timestamps (equal contents give equal bytes).
+STORAGE = {
+    "compression": "gzip",
+    "compression_opts": 6,
+    "shuffle": True,
+    "fletcher32": True,
+    "track_times": False,
+}
+
+
 class TableFormatError(ValueError):
     """A table file is damaged, foreign, or of another format version."""
 
@@ -238,11 +249,7 @@ def write(path, contents: TableContents) -> None:
                 name,
                 data=arrays[name],
                 chunks=(1, 1, *arrays[name].shape[2:]),
-                compression="gzip",
-                compression_opts=6,
-                shuffle=True,
-                fletcher32=True,
-                track_times=False,
+                **STORAGE,
             )
             for i, axis in enumerate(axes):
                 dset.dims[i].attach_scale(f[axis])

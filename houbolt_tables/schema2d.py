@@ -36,6 +36,7 @@ from numpy.typing import NDArray
 
 from houbolt_tables.schema import (
     ATTRS_DIGEST,
+    STORAGE,
     array_digest,
     attrs_digest,
     read_checked,
@@ -129,15 +130,7 @@ def write(path, contents: AirfoilTableContents) -> None:
         for aux, axis in AUX_AXES.items():
             f[aux].dims[0].attach_scale(f[axis])
         for name in DATA:
-            dset = f.create_dataset(
-                name,
-                data=arrays[name],
-                compression="gzip",
-                compression_opts=6,
-                shuffle=True,
-                fletcher32=True,
-                track_times=False,
-            )
+            dset = f.create_dataset(name, data=arrays[name], **STORAGE)
             for i, axis in enumerate(AXES):
                 dset.dims[i].attach_scale(f[axis])
         write_attrs(f, attrs)

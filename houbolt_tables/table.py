@@ -96,12 +96,25 @@ def load_table(path: str | Path | None = None, *, verify: bool = True) -> Kernel
     TableFormatError
         If it is damaged, foreign, or of another format major version.
     """
-    path = default_table_path() if path is None else Path(path)
+    path = checked_path(default_table_path() if path is None else Path(path), verify)
+    return KernelTable(schema.read(path), source=path)
+
+
+def checked_path(path: Path, verify: bool) -> Path:
+    """``path``, which must exist; with ``verify``, checked against its manifest entry.
+
+    Raises
+    ------
+    TableNotFoundError
+        If there is no file at ``path``.
+    TableFormatError
+        If the file differs from its manifest entry.
+    """
     if not path.is_file():
         raise TableNotFoundError(f"{path}: no such table file")
     if verify:
         _check_manifest(path)
-    return KernelTable(schema.read(path), source=path)
+    return path
 
 
 class KernelTable:

@@ -11,7 +11,7 @@ from numpy.typing import ArrayLike, NDArray
 from houbolt_tables import _validate, interp, schema2d, transform2d
 from houbolt_tables.kernel2d import singular_part
 from houbolt_tables.schema import TableFormatError
-from houbolt_tables.table import TableNotFoundError, _check_manifest, _shipped_directories
+from houbolt_tables.table import TableNotFoundError, _shipped_directories, checked_path
 
 DEFAULT_TABLE_2D = "houbolt-kbar2d-1.0.0.h5"
 
@@ -57,11 +57,7 @@ def load_airfoil_table(
     TableFormatError
         If it is damaged, foreign, or of another format major version.
     """
-    path = default_airfoil_table_path() if path is None else Path(path)
-    if not path.is_file():
-        raise TableNotFoundError(f"{path}: no such table file")
-    if verify:
-        _check_manifest(path)
+    path = checked_path(default_airfoil_table_path() if path is None else Path(path), verify)
     return AirfoilKernelTable(schema2d.read(path), source=path)
 
 

@@ -11,8 +11,49 @@ import numpy as np
 from houbolt_tables import schema
 
 
+class JsonSpec:
+    """What every table spec (a frozen dataclass of str, int and float fields whose
+    table is ``{name}-{version}.h5``) has: checked field types, canonical JSON, the
+    file name and the stencil's pad."""
+
+    def _check_types(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            kind = {"str": str, "int": int, "float": (int, float)}[f.type]
+            if not isinstance(value, kind) or isinstance(value, bool):
+                raise ValueError(f"{type(self).__name__}.{f.name} must be {f.type}, got {value!r}")
+
+    @classmethod
+    def from_json(cls, text: str):
+        """A spec from its JSON (as written by :meth:`to_json`)."""
+        data = json.loads(text)
+        unknown = set(data) - {f.name for f in fields(cls)}
+        if unknown:
+            raise ValueError(f"unknown {cls.__name__} fields: {sorted(unknown)}")
+        return cls(**data)
+
+    @classmethod
+    def load(cls, path: str | Path):
+        """A spec from a JSON file."""
+        return cls.from_json(Path(path).read_text())
+
+    def to_json(self) -> str:
+        """Canonical JSON (sorted keys), stored in the file (and the chunk cache)."""
+        return json.dumps(asdict(self), sort_keys=True)
+
+    @property
+    def filename(self) -> str:
+        return f"{self.name}-{self.version}.h5"
+
+    @property
+    def pad(self) -> int:
+        """Nodes beyond each end of an axis, so that every point inside has a centred
+        stencil of ``order`` nodes."""
+        return self.order // 2 - 1
+
+
 @dataclass(frozen=True)
-class TableSpec:
+class TableSpec(JsonSpec):
     """Axes and sampling of one kernel table.
 
     The tabulated quantity is :mod:`houbolt_tables.transform`'s ``T`` on
@@ -76,11 +117,7 @@ class TableSpec:
     bridge_nodes: int = 4
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            kind = {"str": str, "int": int, "float": (int, float)}[f.type]
-            if not isinstance(value, kind) or isinstance(value, bool):
-                raise ValueError(f"TableSpec.{f.name} must be {f.type}, got {value!r}")
+        self._check_types()
         if self.order < 2 or self.order % 2:
             raise ValueError(f"order must be even and >= 2 (a centred stencil), got {self.order}")
         if self.check_points < 1 or self.wake_oversampling < 1:
@@ -130,36 +167,9 @@ class TableSpec:
             check_points=1000,
         )
 
-    @classmethod
-    def from_json(cls, text: str) -> TableSpec:
-        """A spec from its JSON (as written by :meth:`to_json`)."""
-        data = json.loads(text)
-        known = {f.name for f in fields(cls)}
-        unknown = set(data) - known
-        if unknown:
-            raise ValueError(f"unknown TableSpec fields: {sorted(unknown)}")
-        return cls(**data)
-
-    @classmethod
-    def load(cls, path: str | Path) -> TableSpec:
-        """A spec from a JSON file."""
-        return cls.from_json(Path(path).read_text())
-
-    def to_json(self) -> str:
-        """Canonical JSON (sorted keys), stored in the file and the chunk cache."""
-        return json.dumps(asdict(self), sort_keys=True)
-
-    @property
-    def filename(self) -> str:
-        return f"{self.name}-{self.version}.h5"
-
     # Nodes --------------------------------------------------------------
     # Each axis has ``x_nodes`` (etc.) nodes over its domain plus ``pad``
     # nodes beyond each end, so that every point inside has a centred stencil.
-
-    @property
-    def pad(self) -> int:
-        return self.order // 2 - 1
 
     def _axis(self, lo: float, hi: float, count: int) -> np.ndarray:
         step = (hi - lo) / (count - 1)

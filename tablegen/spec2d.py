@@ -2,17 +2,16 @@
 
 from __future__ import annotations
 
-import json
-from dataclasses import asdict, dataclass, fields
-from pathlib import Path
+from dataclasses import dataclass
 
 import numpy as np
 
 from houbolt_tables import schema2d
+from tablegen.spec import JsonSpec
 
 
 @dataclass(frozen=True)
-class AirfoilTableSpec:
+class AirfoilTableSpec(JsonSpec):
     """Axes and sampling of one 2-D kernel table.
 
     The tabulated quantity is :mod:`houbolt_tables.transform2d`'s ``T2`` on
@@ -49,11 +48,7 @@ class AirfoilTableSpec:
     check_points: int = 4000
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            value = getattr(self, f.name)
-            kind = {"str": str, "int": int, "float": (int, float)}[f.type]
-            if not isinstance(value, kind) or isinstance(value, bool):
-                raise ValueError(f"AirfoilTableSpec.{f.name} must be {f.type}, got {value!r}")
+        self._check_types()
         if self.order < 2 or self.order % 2:
             raise ValueError(f"order must be even and >= 2, got {self.order}")
         if not 0 < self.q_min < self.q_max:
@@ -76,32 +71,6 @@ class AirfoilTableSpec:
     def ci(cls) -> AirfoilTableSpec:
         """A small 2-D table for tests (about a second)."""
         return cls(name="houbolt-kbar2d-ci", q_max=8.0, u_step=0.2, mach_nodes=40, order=6)
-
-    @classmethod
-    def from_json(cls, text: str) -> AirfoilTableSpec:
-        """A spec from its JSON (as written by :meth:`to_json`)."""
-        data = json.loads(text)
-        unknown = set(data) - {f.name for f in fields(cls)}
-        if unknown:
-            raise ValueError(f"unknown AirfoilTableSpec fields: {sorted(unknown)}")
-        return cls(**data)
-
-    @classmethod
-    def load(cls, path: str | Path) -> AirfoilTableSpec:
-        """A spec from a JSON file."""
-        return cls.from_json(Path(path).read_text())
-
-    def to_json(self) -> str:
-        """Canonical JSON (sorted keys), stored in the file."""
-        return json.dumps(asdict(self), sort_keys=True)
-
-    @property
-    def filename(self) -> str:
-        return f"{self.name}-{self.version}.h5"
-
-    @property
-    def pad(self) -> int:
-        return self.order // 2 - 1
 
     @property
     def u(self) -> np.ndarray:

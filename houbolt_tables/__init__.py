@@ -20,6 +20,7 @@ from houbolt_tables.matrix import normalwash_matrix
 from houbolt_tables.modes import Modes, generalized_forces, rigid_modes
 from houbolt_tables.richardson import richardson
 from houbolt_tables.schema import TableFormatError
+from houbolt_tables.symmetry import Symmetry
 from houbolt_tables.table import KernelTable, TableNotFoundError, load_table
 
 __all__ = [
@@ -29,6 +30,7 @@ __all__ = [
     "KernelTable",
     "Modes",
     "Planform",
+    "Symmetry",
     "TableFormatError",
     "TableNotFoundError",
     "__version__",

@@ -10,13 +10,14 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 
-def real_array(name: str, value: ArrayLike) -> NDArray[np.float64]:
-    """``value`` as a float array; NaN, infinity and non-real input rejected."""
+def real_array(name: str, value: ArrayLike, *, finite: bool = True) -> NDArray[np.float64]:
+    """``value`` as a float array; non-real input rejected, and NaN and infinity
+    unless ``finite`` is False (for callers that check values later)."""
     arr = np.asarray(value)
     if arr.dtype.kind not in "biuf":
         raise ValueError(f"{name} must be real numbers, got dtype {arr.dtype}")
     arr = arr.astype(float)
-    if not np.all(np.isfinite(arr)):
+    if finite and not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite (got NaN or infinity)")
     return arr
 
@@ -42,19 +43,32 @@ def strips(n: ArrayLike) -> NDArray[np.int64]:
     return arr.astype(np.int64)
 
 
-def frequencies(kappa: ArrayLike) -> NDArray[np.float64]:
-    """Strip reduced frequencies kappa >= 0."""
-    kappa = real_array("kappa", kappa)
+def frequencies(kappa: ArrayLike, name: str = "kappa") -> NDArray[np.float64]:
+    """Reduced frequencies >= 0; ``name`` is the argument as the caller knows it."""
+    kappa = real_array(name, kappa)
     if np.any(kappa < 0):
-        raise ValueError(f"kappa must be >= 0, got min {kappa.min()}")
+        raise ValueError(f"{name} must be >= 0, got min {kappa.min()}")
     return kappa
 
 
-def machs(mach: ArrayLike) -> NDArray[np.float64]:
-    """Mach numbers 0 <= M < 1."""
-    mach = real_array("mach", mach)
+def machs(mach: ArrayLike, name: str = "mach") -> NDArray[np.float64]:
+    """Mach numbers 0 <= M < 1; ``name`` is the argument as the caller knows it."""
+    mach = real_array(name, mach)
     if np.any((mach < 0) | (mach >= 1)):
         raise ValueError(
-            f"mach must satisfy 0 <= mach < 1 (subsonic), got range [{mach.min()}, {mach.max()}]"
+            f"{name} must satisfy 0 <= {name} < 1 (subsonic), "
+            f"got range [{mach.min()}, {mach.max()}]"
         )
     return mach
+
+
+def positive(name: str, value: object) -> float:
+    """One real, finite number > 0 (a length or an area), as a float."""
+    if np.ndim(value) != 0:
+        raise ValueError(f"{name} must be one number, got shape {np.shape(value)}")
+    arr = np.asarray(value)
+    if arr.dtype.kind not in "biuf":
+        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
+    if not np.isfinite(arr) or arr <= 0:
+        raise ValueError(f"{name} must be a finite number > 0, got {arr.item()!r}")
+    return float(arr)

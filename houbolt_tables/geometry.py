@@ -60,6 +60,126 @@ class BoxGrid:
     symmetric: bool = False
     two_dimensional: bool = False
 
+    def __post_init__(self) -> None:
+        """Check the fields and keep read-only copies of the arrays.
+
+        Every check here guards a silent wrong answer: the matrix quantizes offsets to
+        integers (a NaN there changes every entry), looks strips up by index, and
+        weights loads by chord and area; modes read the points' y. The arrays are
+        copied and made read-only so that the checked grid cannot change afterwards.
+
+        Raises
+        ------
+        ValueError
+            Naming the field, the first bad box and what it must be.
+        """
+        for name in ("symmetric", "two_dimensional"):
+            flag = getattr(self, name)
+            if not isinstance(flag, bool | np.bool_):
+                raise ValueError(f"BoxGrid {name} must be True or False, got {flag!r}")
+        if self.symmetric and self.two_dimensional:
+            raise ValueError(
+                "BoxGrid cannot be both symmetric (a half span with a symmetry plane) and "
+                "two_dimensional (an infinite-span airfoil): set one of them to False"
+            )
+        object.__setattr__(self, "symmetric", bool(self.symmetric))
+        object.__setattr__(self, "two_dimensional", bool(self.two_dimensional))
+        arrays = {
+            name: _real_field(name, getattr(self, name))
+            for name in ("load_points", "downwash_points", "areas", "chords", "strip")
+        }
+        n = len(arrays["areas"]) if arrays["areas"].ndim == 1 else -1
+        for name, arr in arrays.items():
+            shape = (n, 2) if name.endswith("points") else (n,)
+            if n < 1 or arr.shape != shape:
+                raise ValueError(
+                    "BoxGrid fields must hold one row per box: (N, 2) load_points and "
+                    "downwash_points, (N,) areas, chords and strip, N >= 1; got shapes "
+                    + ", ".join(f"{k} {v.shape}" for k, v in arrays.items())
+                )
+        for name, arr in arrays.items():
+            bad = ~np.isfinite(arr)
+            if bad.any():
+                i = _first(bad)
+                raise ValueError(
+                    f"BoxGrid {name}[{i}] = {_show(arr[i])} is not finite (box {i} of {n}): "
+                    "every point, area, chord and strip index must be a finite number; "
+                    "check the geometry that made the grid"
+                )
+        for name in ("areas", "chords"):
+            bad = arrays[name] <= 0
+            if bad.any():
+                i = _first(bad)
+                raise ValueError(
+                    f"BoxGrid {name}[{i}] = {arrays[name][i]:g} (box {i} of {n}): box {name} "
+                    "must be > 0; remove empty or inverted boxes"
+                )
+        strip = arrays["strip"]
+        bad = strip != np.round(strip)
+        if bad.any():
+            i = _first(bad)
+            raise ValueError(
+                f"BoxGrid strip[{i}] = {strip[i]:g} (box {i} of {n}): strip indices must be "
+                "whole numbers (strip k is centred at y = (k + 1/2) strip_width)"
+            )
+        if self.symmetric and strip.min() < 0:
+            i = _first(strip < 0)
+            raise ValueError(
+                f"BoxGrid strip[{i}] = {strip[i]:g} on a grid with a symmetry plane "
+                "(symmetric=True), which holds the starboard half only: strips must be >= 0 "
+                "(the image of strip k is strip -k - 1); use symmetric=False for a full span"
+            )
+        width = self.strip_width
+        if isinstance(width, bool) or np.ndim(width) != 0:
+            raise ValueError(f"BoxGrid strip_width must be one number, got {width!r}")
+        try:
+            width = float(width)
+        except (TypeError, ValueError):
+            raise ValueError(f"BoxGrid strip_width must be a number, got {width!r}") from None
+        if not np.isfinite(width) or width <= 0:
+            raise ValueError(
+                f"BoxGrid strip_width = {width:g}: it must be finite and > 0 "
+                "(the common width of all strips)"
+            )
+        if not self.two_dimensional:
+            # The matrix places strips by index, modes (roll) by y: the two must agree.
+            centre = (strip + 0.5) * width
+            for name in ("load_points", "downwash_points"):
+                bad = np.abs(arrays[name][:, 1] - centre) > 1e-9 * width
+                if bad.any():
+                    i = _first(bad)
+                    raise ValueError(
+                        f"BoxGrid {name}[{i}] has y = {arrays[name][i, 1]:g}, but its strip "
+                        f"{strip[i]:g} is centred at y = {centre[i]:g} (box {i} of {n}): "
+                        "points lie on their strip's centre line, (strip + 1/2) strip_width"
+                    )
+        arrays["strip"] = strip.astype(np.int64)
+        for name, arr in arrays.items():
+            arr.flags.writeable = False
+            object.__setattr__(self, name, arr)
+        object.__setattr__(self, "strip_width", width)
+
+    def __eq__(self, other: object) -> bool:
+        """The same boxes: equal arrays (exactly), strip width and flags."""
+        if not isinstance(other, BoxGrid):
+            return NotImplemented
+        return self is other or (
+            (self.strip_width, self.symmetric, self.two_dimensional)
+            == (other.strip_width, other.symmetric, other.two_dimensional)
+            and all(
+                np.array_equal(getattr(self, name), getattr(other, name))
+                for name in ("load_points", "downwash_points", "areas", "chords", "strip")
+            )
+        )
+
+    def __repr__(self) -> str:
+        if self.two_dimensional:
+            layout = "two-dimensional airfoil, per unit span"
+        else:
+            half = "half span with symmetry plane y = 0" if self.symmetric else "full span"
+            layout = f"{len(np.unique(self.strip))} strips of width {self.strip_width:g}, {half}"
+        return f"BoxGrid({self.size} boxes, {layout})"
+
     @property
     def size(self) -> int:
         """Number of boxes N."""
@@ -129,6 +249,23 @@ class BoxGrid:
             symmetric=first.symmetric,
             two_dimensional=first.two_dimensional,
         )
+
+
+def _real_field(name: str, value: object) -> NDArray[np.float64]:
+    """A BoxGrid field as a float array of its own (copied, so it can be made read-only)."""
+    arr = np.array(value)
+    if arr.dtype.kind not in "biuf":
+        raise ValueError(f"BoxGrid {name} must hold real numbers, got dtype {arr.dtype}")
+    return arr.astype(float, copy=False)
+
+
+def _first(bad: NDArray[np.bool_]) -> int:
+    """The first box (row) with a bad value."""
+    return int(np.flatnonzero(bad.reshape(len(bad), -1).any(axis=1))[0])
+
+
+def _show(row: NDArray) -> str:
+    return f"({', '.join(f'{v:g}' for v in row)})" if np.ndim(row) else f"{row:g}"
 
 
 def _divisions(chordwise: int, chord_divisions: Sequence[float] | None) -> NDArray[np.float64]:

@@ -14,9 +14,11 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from houbolt_tables import _validate
 from houbolt_tables.geometry import BoxGrid
 from houbolt_tables.matrix import normalwash_matrix
 from houbolt_tables.modes import Modes, generalized_forces
+from houbolt_tables.symmetry import Symmetry
 from houbolt_tables.table import KernelTable
 
 __all__ = ["AeroMatrix", "lift_coefficient", "moment_coefficient", "solve", "span_loading"]
@@ -28,7 +30,27 @@ class AeroMatrix:
     Parameters
     ----------
     grid, table, mach, k, ref_chord, antisymmetric
-        As for :func:`houbolt_tables.normalwash_matrix` (scalar ``mach`` and ``k``).
+        As for :func:`houbolt_tables.normalwash_matrix`, with one Mach number and one
+        ``k`` (for several, :func:`~houbolt_tables.normalwash_matrix` takes sequences).
+
+    Attributes
+    ----------
+    grid : BoxGrid
+    mach, k, ref_chord : float
+    matrix : ndarray of complex, shape (N, N)
+        ``A`` of ``w/U = A dCp``, read-only.
+    symmetry : Symmetry
+        ``SYMMETRIC`` or ``ANTISYMMETRIC`` on a grid with a symmetry plane (from
+        ``antisymmetric``), ``NONE`` on a full-span or two-dimensional grid: the
+        symmetry of the modes it accepts.
+
+    All are read-only: a matrix stays the matrix of its (grid, M, k, ref_chord).
+
+    Raises
+    ------
+    ValueError
+        For a sequence of Mach numbers or frequencies, and as
+        :func:`~houbolt_tables.normalwash_matrix` does.
     """
 
     def __init__(
@@ -43,20 +65,93 @@ class AeroMatrix:
     ) -> None:
         from scipy.linalg import lu_factor  # the factorization only; loaded on first use
 
-        self.grid = grid
-        self.mach, self.k, self.ref_chord = mach, k, ref_chord
-        self.matrix = normalwash_matrix(
+        for name, value in (("mach", mach), ("k", k)):
+            if np.ndim(value) != 0:
+                raise ValueError(
+                    f"AeroMatrix takes one {name}, got shape {np.shape(value)} ({value!r}): "
+                    "make one AeroMatrix per (M, k), or build the matrices of all of them "
+                    "at once with normalwash_matrix(grid, table, mach=[...], k=[...], "
+                    "ref_chord=...), which takes sequences"
+                )
+        matrix = normalwash_matrix(
             grid, table, mach=mach, k=k, ref_chord=ref_chord, antisymmetric=antisymmetric
         )
-        self._lu = lu_factor(self.matrix)
+        matrix.flags.writeable = False  # our own array: nobody else holds it
+        self._grid, self._matrix = grid, matrix
+        self._mach, self._k, self._ref_chord = float(mach), float(k), float(ref_chord)
+        if not grid.symmetric:
+            self._symmetry = Symmetry.NONE
+        else:
+            self._symmetry = Symmetry.ANTISYMMETRIC if antisymmetric else Symmetry.SYMMETRIC
+        self._lu = lu_factor(matrix)
 
-    def solve(self, w_over_u: ArrayLike) -> NDArray[np.complex128]:
-        """dCp for downwash ``w/U``, shape (N,) or (N, m) for m right-hand sides."""
+    @property
+    def grid(self) -> BoxGrid:
+        """The boxes."""
+        return self._grid
+
+    @property
+    def mach(self) -> float:
+        """Mach number."""
+        return self._mach
+
+    @property
+    def k(self) -> float:
+        """Reduced frequency ``omega ref_chord / (2 U)``."""
+        return self._k
+
+    @property
+    def ref_chord(self) -> float:
+        """Reference chord of :attr:`k`."""
+        return self._ref_chord
+
+    @property
+    def matrix(self) -> NDArray[np.complex128]:
+        """``A`` of ``w/U = A dCp``, (N, N), read-only."""
+        return self._matrix
+
+    @property
+    def symmetry(self) -> Symmetry:
+        """Symmetry of the motion on a grid with a symmetry plane; NONE without one."""
+        return self._symmetry
+
+    def __repr__(self) -> str:
+        return (
+            f"AeroMatrix(mach={self.mach:g}, k={self.k:g}, ref_chord={self.ref_chord:g}, "
+            f"{self.grid.size} boxes, symmetry={self.symmetry.name})"
+        )
+
+    def solve(self, w_over_u: ArrayLike | Modes) -> NDArray[np.complex128]:
+        """dCp for a downwash, or for the motion of modes.
+
+        Parameters
+        ----------
+        w_over_u : array_like or Modes
+            ``w/U`` at the downwash points, shape (N,) or (N, m) for m right-hand
+            sides; or :class:`~houbolt_tables.Modes` on this grid, whose downwash is
+            taken at this matrix's ``k`` and ``ref_chord``.
+
+        Returns
+        -------
+        ndarray of complex
+            dCp, shape (N,) or (N, m) (always (N, m) for modes).
+
+        Raises
+        ------
+        ValueError
+            For a downwash of the wrong length, or modes of another grid or symmetry.
+        """
         from scipy.linalg import lu_solve
 
+        if isinstance(w_over_u, Modes):
+            self._check_modes(w_over_u)
+            w_over_u = w_over_u.downwash(self.k, self.ref_chord)
         w = np.asarray(w_over_u, dtype=complex)
-        if w.shape[0] != self.grid.size:
-            raise ValueError(f"w/U has {w.shape[0]} rows, the grid {self.grid.size} boxes")
+        if w.ndim not in (1, 2) or w.shape[0] != self.grid.size:
+            raise ValueError(
+                f"w/U has shape {w.shape}: it needs {self.grid.size} rows (one per box of the "
+                "grid), as (N,) or (N, m)"
+            )
         return lu_solve(self._lu, w)
 
     def generalized_forces(self, modes: Modes) -> NDArray[np.complex128]:
@@ -65,17 +160,38 @@ class AeroMatrix:
         Column j holds the work done through every mode by the pressure of
         mode j's motion: ``Q_ij = sum_boxes Z_i dCp_j area``
         (:func:`houbolt_tables.modes.generalized_forces`).
+
+        Raises
+        ------
+        ValueError
+            For modes of another grid, or of another symmetry than this matrix.
         """
-        if modes.grid is not self.grid:
-            raise ValueError("the modes belong to another grid than this matrix")
-        dcp = self.solve(modes.downwash(self.k, self.ref_chord))
-        return generalized_forces(modes, dcp)
+        return generalized_forces(modes, self.solve(modes))
+
+    def _check_modes(self, modes: Modes) -> None:
+        if modes.grid != self.grid:
+            raise ValueError(
+                f"the modes belong to another grid than this matrix ({modes.grid!r} and "
+                f"{self.grid!r}): build the modes on aero.grid"
+            )
+        if modes.symmetry is not self.symmetry:
+            fix = (
+                "build the matrix with antisymmetric=True"
+                if modes.symmetry is Symmetry.ANTISYMMETRIC
+                else "build the matrix with antisymmetric=False (the default)"
+            )
+            raise ValueError(
+                f"the modes are {modes.symmetry.name} but this matrix is "
+                f"{self.symmetry.name}, and on a grid with a symmetry plane each symmetry "
+                f"has its own matrix: {fix}, or use a full-span grid, whose matrix takes "
+                "modes of any motion"
+            )
 
 
 def solve(
     grid: BoxGrid,
     table: KernelTable,
-    w_over_u: ArrayLike,
+    w_over_u: ArrayLike | Modes,
     *,
     mach: float,
     k: float,
@@ -85,7 +201,8 @@ def solve(
     """Lifting pressure coefficients dCp from downwash ``w/U`` (eq 27).
 
     ``w_over_u`` may hold several right-hand sides as columns (N, m); they
-    share one factorization. To solve again later, keep an :class:`AeroMatrix`.
+    share one factorization. Modes stand for their downwash at this ``k``, as in
+    :meth:`AeroMatrix.solve`. To solve again later, keep an :class:`AeroMatrix`.
     """
     aero = AeroMatrix(grid, table, mach=mach, k=k, ref_chord=ref_chord, antisymmetric=antisymmetric)
     return aero.solve(w_over_u)
@@ -96,7 +213,18 @@ def _whole(grid: BoxGrid) -> float:
 
 
 def _area(grid: BoxGrid, ref_area: float | None) -> float:
-    return _whole(grid) * float(grid.areas.sum()) if ref_area is None else ref_area
+    if ref_area is None:
+        return _whole(grid) * float(grid.areas.sum())
+    return _validate.positive("ref_area", ref_area)
+
+
+def _pressures(grid: BoxGrid, dcp: ArrayLike) -> NDArray:
+    dcp = np.asarray(dcp)
+    if dcp.ndim == 0 or dcp.shape[0] != grid.size:
+        raise ValueError(
+            f"dcp has shape {dcp.shape}: it needs {grid.size} rows, one per box of the grid"
+        )
+    return dcp
 
 
 def lift_coefficient(grid: BoxGrid, dcp: ArrayLike, ref_area: float | None = None) -> NDArray:
@@ -105,32 +233,65 @@ def lift_coefficient(grid: BoxGrid, dcp: ArrayLike, ref_area: float | None = Non
     ``ref_area`` defaults to the area of the boxes (both halves for a grid with a
     symmetry plane; per unit span, the chord, for an airfoil).
     """
-    return (
-        _whole(grid)
-        * np.tensordot(grid.areas, np.asarray(dcp), axes=(0, 0))
-        / _area(grid, ref_area)
-    )
+    dcp = _pressures(grid, dcp)
+    return _whole(grid) * np.tensordot(grid.areas, dcp, axes=(0, 0)) / _area(grid, ref_area)
 
 
 def moment_coefficient(
-    grid: BoxGrid, dcp: ArrayLike, ref_area: float | None, ref_chord: float, x_axis: float
+    grid: BoxGrid,
+    dcp: ArrayLike,
+    ref_area: float | None = None,
+    ref_chord: float | None = None,
+    x_axis: float | None = None,
 ) -> NDArray:
     """Pitching moment about the axis x = ``x_axis``, nose up positive.
 
-    ``CM = sum(dCp area (x_axis - x_load)) / (ref_area ref_chord)``; ``ref_area``
-    None: the area of the boxes, as for :func:`lift_coefficient`.
+    ``CM = sum(dCp area (x_axis - x_load)) / (ref_area ref_chord)``.
+
+    Parameters
+    ----------
+    grid : BoxGrid
+        The boxes.
+    dcp : array_like, shape (N,) or (N, m)
+        Lifting pressure coefficients.
+    ref_area : float, optional
+        Reference area; by default the area of the boxes, as for
+        :func:`lift_coefficient`.
+    ref_chord : float
+        Reference chord (required: by keyword, or positionally after ``ref_area``).
+    x_axis : float
+        The moment axis x (required).
+
+    Raises
+    ------
+    TypeError
+        If ``ref_chord`` or ``x_axis`` is not given.
+    ValueError
+        For a ``dcp`` of the wrong length, or a reference that is not a finite
+        positive number.
     """
+    missing = [name for name, v in (("ref_chord", ref_chord), ("x_axis", x_axis)) if v is None]
+    if missing:
+        them = "them" if len(missing) > 1 else "it"
+        raise TypeError(
+            f"moment_coefficient needs {' and '.join(missing)}: pass {them}, as in "
+            "moment_coefficient(grid, dcp, ref_chord=1.0, x_axis=0.25)"
+        )
+    dcp = _pressures(grid, dcp)
+    ref_chord = _validate.positive("ref_chord", ref_chord)
+    if not np.isfinite(x_axis):
+        raise ValueError(f"x_axis must be finite, got {x_axis!r}")
     arm = x_axis - grid.load_points[:, 0]
     return (
         _whole(grid)
-        * np.tensordot(grid.areas * arm, np.asarray(dcp), axes=(0, 0))
+        * np.tensordot(grid.areas * arm, dcp, axes=(0, 0))
         / (_area(grid, ref_area) * ref_chord)
     )
 
 
 def span_loading(grid: BoxGrid, dcp: ArrayLike) -> tuple[NDArray, NDArray]:
     """Section lift times chord ``cl c`` per strip: (strip centre y, cl c)."""
-    dcp = np.asarray(dcp)
+    dcp = _pressures(grid, dcp)
     strips, index = np.unique(grid.strip, return_inverse=True)
     loading = np.zeros((len(strips), *dcp.shape[1:]), dtype=np.result_type(dcp, float))
     np.add.at(loading, index, (grid.areas * dcp.T).T / grid.strip_width)

@@ -140,37 +140,117 @@ def _plan(grid: BoxGrid, image: bool) -> tuple[NDArray, NDArray, NDArray]:
     return xs, ns, index.reshape(grid.size, grid.size)
 
 
-def _check_domain(table: KernelTable, x: NDArray, n: NDArray, kappa: NDArray) -> None:
+def _slack(lo: float, hi: float) -> float:
+    # The table's own tolerance (KernelTable._check_domain): a value these checks pass
+    # is one the lookup accepts, so its less helpful message is never reached.
+    return 1e-12 * max(abs(lo), abs(hi), 1.0)
+
+
+def _check_mach(machs: NDArray, bounds: tuple[float, float], which: str) -> None:
+    lo, hi = bounds
+    slack = _slack(lo, hi)
+    if machs.max() > hi + slack:
+        bad, where = machs.max(), f"above {which}'s {hi:g}: use M <= {hi:g}"
+    elif machs.min() < lo - slack:
+        bad, where = machs.min(), f"below {which}'s {lo:g}: use M >= {lo:g}"
+    else:
+        return
+    raise ValueError(
+        f"mach {bad:g} is {where} or a larger table (docs/tables.md, section 5: mach_max); "
+        "steady matrices (k = 0) need no table and take any M < 1"
+    )
+
+
+def _check_domain(
+    table: KernelTable,
+    grid: BoxGrid,
+    lookups: list[tuple[NDArray, NDArray]],
+    machs: NDArray,
+    ks: NDArray,
+    ref_chord: float,
+) -> None:
+    """Every (X, n, kappa, M) the matrix looks up within the table's domain, checked
+    before any lookup; each message says what to change on the grid or the arguments."""
     dom = table.domain
-    ax = np.abs(x)
-    small = ax < dom["x"][0]
-    if np.any(small & (n == 0)):
+    lam = grid.strip_width
+    _check_mach(machs, dom["mach"], "the table")
+    x = np.concatenate([xs for xs, _ in lookups])
+    n = np.concatenate([ns for _, ns in lookups])
+    n_hi = dom["n"][1]
+    if n.max() > n_hi:
+        per_half = int((n_hi + 1) // 2)
+        if grid.symmetric:
+            how = (
+                f"a half grid of S strips with a symmetry plane meets its mirror images up to "
+                f"2S - 1 strips away (this one has {len(np.unique(grid.strip))} strips)"
+            )
+        else:
+            how = "a full-span grid of S strips per side spans offsets up to 2S - 1"
         raise ValueError(
-            f"a chordwise offset within a strip is {ax[n == 0].min():.3g} strip widths, below "
-            f"the table's lower bound {dom['x'][0]:g}: use fewer spanwise strips (wider "
-            "strips) or fewer chordwise boxes, so that boxes are not so slender"
+            f"the grid spans {int(n.max())} strips, more than the table's {n_hi:g}: {how}, "
+            f"so this table allows at most {per_half} spanwise strips per half; use fewer "
+            "spanwise strips (wider strips) or a larger table (docs/tables.md, section 5: "
+            "n_max)"
+        )
+    lo, hi = dom["x"]
+    slack = _slack(lo, hi)
+    ax = np.abs(x)
+    small = ax < lo - slack
+    on_strip = n == 0
+    if np.any(small & on_strip):
+        closest = ax[on_strip].min()
+        raise ValueError(
+            f"a chordwise offset within a strip is {closest:.3g} strip widths, below the "
+            f"table's lower bound {lo:g}: the boxes are too short for strips "
+            f"{lam:.3g} wide (a downwash point {closest * lam:.3g} from a load point); use "
+            f"narrower strips (strip width <= {closest * lam / lo:.3g}: more spanwise "
+            "strips) or longer boxes (fewer chordwise boxes)"
         )
     if np.any(small) and "x_bridge" not in dom:
         raise ValueError(
             f"a chordwise offset between different strips is {ax[small].min():.3g} strip "
-            f"widths, below the table's lower bound {dom['x'][0]:g}: this table does not "
+            f"widths, below the table's lower bound {lo:g}: this table does not "
             "cover |X| < its bound for n != 0, which swept or tapered layouts produce; "
             "shift the chordwise divisions or use an unswept, untapered layout for now"
         )
-    if ax.max() > dom["x"][1]:
+    if ax.max() > hi + slack:
         raise ValueError(
-            f"a chordwise offset is {ax.max():.3g} strip widths, above the table's bound "
-            f"{dom['x'][1]:g}: use fewer spanwise strips or a larger table"
+            f"a chordwise offset is {ax.max():.3g} strip widths ({ax.max() * lam:.3g} long), "
+            f"above the table's bound {hi:g}: use fewer spanwise strips (strip width >= "
+            f"{ax.max() * lam / hi:.3g}) or a larger table (docs/tables.md, section 5: x_max)"
         )
-    if n.max() > dom["n"][1]:
+    k_hi = dom["kappa"][1]
+    kappa = 2.0 * ks.max() * lam / ref_chord
+    if kappa > k_hi + _slack(*dom["kappa"]):
         raise ValueError(
-            f"the grid spans {int(n.max())} strips, more than the table's {dom['n'][1]:g}: "
-            "use fewer spanwise strips or a larger table"
+            f"k = {ks.max():g} gives the strip reduced frequency 2 k lambda / ref_chord = "
+            f"{kappa:.3g} (strip width lambda = {lam:.3g}, ref_chord = {ref_chord:g}), above "
+            f"the table's {k_hi:g}: use k <= {k_hi * ref_chord / (2 * lam):.4g} on this grid, "
+            f"narrower strips (width <= {k_hi * ref_chord / (2 * ks.max()):.3g}) or a larger "
+            "table (docs/tables.md, section 5: kappa_max)"
         )
-    if kappa.max() > dom["kappa"][1]:
+
+
+def _check_airfoil_domain(
+    table: KernelTable, grid: BoxGrid, machs: NDArray, ks: NDArray, ref_chord: float
+) -> None:
+    """The 2-D table's domain, for the (M, k) that use it (M > 0 and k > 0)."""
+    if not (np.any(ks > 0) and np.any(machs > 0)):
+        return  # the closed form (eq 67) alone: exact, for any k and M
+    dom = table.table2d.domain
+    _check_mach(machs[machs > 0], dom["mach"], "the 2-D table")
+    xd, xl = grid.downwash_points[:, 0], grid.load_points[:, 0]
+    reach = max(abs(xd.max() - xl.min()), abs(xd.min() - xl.max()))
+    q = 2.0 * ks.max() / ref_chord * reach
+    q_hi = dom["q"][1]
+    if q > q_hi * (1 + 1e-12):
         raise ValueError(
-            f"the strip reduced frequency 2 k lambda / ref_chord reaches {kappa.max():.3g}, "
-            f"above the table's {dom['kappa'][1]:g}: use narrower strips or a larger table"
+            f"k = {ks.max():g} is beyond the 2-D table: kappa |x| = (2 k / ref_chord) "
+            f"|x_downwash - x_load| reaches {q:.5g} on this grid (offsets up to {reach:.4g}, "
+            f"ref_chord = {ref_chord:g}), outside the 2-D table's domain [0, {q_hi:g}]. This "
+            f"grid allows k <= q_max ref_chord / (2 max |x_i - x_j|) = "
+            f"{q_hi * ref_chord / (2 * reach):.4g}: use a lower k, or a 2-D table with a "
+            "larger q_max (docs/tables.md, section 5); at M = 0 the closed form has no limit"
         )
 
 
@@ -237,14 +317,19 @@ def normalwash_matrix(
         outside the table's domain (the message says what to change).
     """
     scalar = np.ndim(mach) == 0 and np.ndim(k) == 0
-    machs = _validate.machs(np.atleast_1d(mach))
-    ks = _validate.frequencies(np.atleast_1d(np.asarray(k, dtype=float)))
-    if not np.isfinite(ref_chord) or ref_chord <= 0:
-        raise ValueError(f"ref_chord must be positive, got {ref_chord!r}")
+    machs = _validate.machs(_sequence("mach", mach))
+    ks = _validate.frequencies(_sequence("k", k), name="k")
+    ref_chord = _validate.positive("ref_chord", ref_chord)
+    if not isinstance(antisymmetric, bool | np.bool_):
+        raise ValueError(f"antisymmetric must be True or False, got {antisymmetric!r}")
     if antisymmetric and not grid.symmetric:
-        raise ValueError("antisymmetric=True needs a grid with a symmetry plane (symmetric=True)")
-    _warn_if_coarse(grid, machs, ks, ref_chord)
+        raise ValueError(
+            "antisymmetric=True needs a grid with a symmetry plane (symmetric=True); a "
+            "full-span or two-dimensional grid holds every box: use antisymmetric=False"
+        )
     if grid.two_dimensional:
+        _check_airfoil_domain(table, grid, machs, ks, ref_chord)
+        _warn_if_coarse(grid, machs, ks, ref_chord)
         out = _airfoil_matrices(grid, table, machs, 2.0 * ks / ref_chord)
         return out[0, 0] if scalar else out
     lam = grid.strip_width
@@ -253,8 +338,9 @@ def normalwash_matrix(
     if grid.symmetric:
         terms.append((-1.0 if antisymmetric else 1.0, _plan(grid, image=True)))
     if np.any(kappas > 0):
-        for _, (xs, ns, _) in terms:
-            _check_domain(table, xs, ns, kappas)
+        _check_domain(table, grid, [(xs, ns) for _, (xs, ns, _) in terms], machs, ks, ref_chord)
+    # Warnings only for a matrix that will be built: a refused one gets its error alone.
+    _warn_if_coarse(grid, machs, ks, ref_chord)
     weight = 0.5 * grid.chords[None, :] / lam
     out = np.zeros((len(machs), len(kappas), grid.size, grid.size), dtype=complex)
     for sign, (xs, ns, index) in terms:
@@ -270,6 +356,16 @@ def normalwash_matrix(
 
 
 _ROWS_PER_BLOCK = 128
+
+
+def _sequence(name: str, value: object) -> NDArray:
+    """``mach`` or ``k`` as a 1-D array: one number or a non-empty 1-D sequence."""
+    arr = np.atleast_1d(value)
+    if arr.ndim > 1 or arr.size == 0:
+        raise ValueError(
+            f"{name} must be one number or a non-empty 1-D sequence, got shape {np.shape(value)}"
+        )
+    return arr
 
 
 def _airfoil_matrices(

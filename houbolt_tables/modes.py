@@ -15,6 +15,11 @@ points (eq 27 sums over concentrated loads):
 in units of area times the deflection unit; the force is ``q Q`` for dynamic
 pressure ``q``. On a grid with a symmetry plane the sum is doubled: for
 symmetric (antisymmetric) modes the port half does the same work.
+
+Modes on such a grid are either symmetric or antisymmetric
+(:class:`houbolt_tables.Symmetry`), and only a matrix of the same symmetry
+(``antisymmetric=True`` for antisymmetric modes) gives their pressures: the
+matrix checks.
 """
 
 from __future__ import annotations
@@ -26,6 +31,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from houbolt_tables.geometry import BoxGrid
+from houbolt_tables.symmetry import Symmetry
 
 __all__ = ["Modes", "generalized_forces", "rigid_modes"]
 
@@ -46,6 +52,11 @@ class Modes:
         Z and dZ/dx at the downwash points (3/4 chord): the boundary condition.
     names : tuple of str
         One per mode.
+    symmetry : Symmetry
+        On a grid with a symmetry plane, how the port half moves:
+        ``Symmetry.SYMMETRIC`` (the default) or ``Symmetry.ANTISYMMETRIC``. On a
+        full-span or two-dimensional grid, ``Symmetry.NONE`` (the default
+        there): the modes hold every box.
     """
 
     grid: BoxGrid
@@ -53,11 +64,15 @@ class Modes:
     downwash_z: NDArray[np.float64]
     downwash_slope: NDArray[np.float64]
     names: tuple[str, ...]
+    symmetry: Symmetry | None = None
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "names", tuple(self.names))
+        object.__setattr__(self, "symmetry", _symmetry(self.grid, self.symmetry))
         shape = (self.grid.size, len(self.names))
         for name in ("load_z", "downwash_z", "downwash_slope"):
-            value = getattr(self, name)
+            value = np.asarray(getattr(self, name), dtype=float)
+            object.__setattr__(self, name, value)
             if value.shape != shape:
                 raise ValueError(
                     f"{name} has shape {value.shape}; {len(self.names)} modes on "
@@ -65,6 +80,9 @@ class Modes:
                 )
             if not np.all(np.isfinite(value)):
                 raise ValueError(f"{name} must be finite (got NaN or infinity)")
+
+    def __repr__(self) -> str:
+        return f"Modes({self.names}, {self.grid.size} boxes, symmetry={self.symmetry.name})"
 
     @classmethod
     def from_values(
@@ -74,6 +92,8 @@ class Modes:
         downwash_z: ArrayLike,
         downwash_slope: ArrayLike | None = None,
         names: Sequence[str] | None = None,
+        *,
+        symmetry: Symmetry | None = None,
     ) -> Modes:
         """Modes from deflections at the box points.
 
@@ -90,6 +110,15 @@ class Modes:
             quadratic in x, and first order in the box length otherwise.
         names : sequence of str, optional
             Mode names (default ``mode0``, ``mode1``, ...).
+        symmetry : Symmetry, optional
+            On a grid with a symmetry plane: ``Symmetry.SYMMETRIC`` (default) or
+            ``Symmetry.ANTISYMMETRIC``; elsewhere only ``Symmetry.NONE`` (default).
+
+        Raises
+        ------
+        ValueError
+            For shapes that do not fit the grid, values that are not finite, or a
+            symmetry the grid cannot hold.
         """
         load_z, downwash_z = _columns(load_z), _columns(downwash_z)
         if load_z.shape != downwash_z.shape or load_z.shape[0] != grid.size:
@@ -104,7 +133,7 @@ class Modes:
         )
         if names is None:
             names = [f"mode{i}" for i in range(load_z.shape[1])]
-        return cls(grid, load_z, downwash_z, slope, tuple(names))
+        return cls(grid, load_z, downwash_z, slope, tuple(names), symmetry)
 
     @classmethod
     def from_function(
@@ -113,11 +142,15 @@ class Modes:
         z: Callable[[NDArray, NDArray], ArrayLike],
         slope: Callable[[NDArray, NDArray], ArrayLike] | None = None,
         names: Sequence[str] | None = None,
+        *,
+        symmetry: Symmetry | None = None,
     ) -> Modes:
         """Modes from functions ``z(x, y)`` (and optionally ``slope(x, y) = dZ/dx``).
 
         The functions take the x and y arrays of the points, shape (N,), and
-        return shape (N,) (one mode) or (N, m).
+        return shape (N,) (one mode) or (N, m). On a grid with a symmetry plane
+        they describe the starboard half; ``symmetry`` says how the port half
+        moves (as for :meth:`from_values`).
         """
         (xl, yl), (xd, yd) = grid.load_points.T, grid.downwash_points.T
         return cls.from_values(
@@ -126,6 +159,7 @@ class Modes:
             z(xd, yd),
             None if slope is None else slope(xd, yd),
             names,
+            symmetry=symmetry,
         )
 
     @property
@@ -150,16 +184,49 @@ def rigid_modes(grid: BoxGrid, x_axis: float, motions: Sequence[str] = ("heave",
     motions : sequence of {"heave", "pitch", "roll"}
         ``heave``: Z = 1 (up). ``pitch``: nose up by one radian about
         x = ``x_axis``, Z = -(x - x_axis). ``roll``: starboard wing down by
-        one radian, Z = -y (antisymmetric: on a grid with a symmetry plane,
-        use it with ``antisymmetric=True`` matrices).
+        one radian, Z = -y.
 
     Returns
     -------
     Modes
+        Heave and pitch are symmetric, roll antisymmetric: on a grid with a
+        symmetry plane the modes are ``Symmetry.SYMMETRIC`` or, for roll,
+        ``Symmetry.ANTISYMMETRIC`` (for matrices with ``antisymmetric=True``);
+        on a full-span grid ``Symmetry.NONE``, any mix.
+
+    Raises
+    ------
+    ValueError
+        For unknown motions, roll mixed with heave or pitch on a grid with a
+        symmetry plane (make two ``Modes``), or roll on a two-dimensional grid.
     """
+    if isinstance(motions, str):
+        motions = (motions,)
+    motions = tuple(motions)
     unknown = sorted(set(motions) - set(RIGID_MOTIONS))
     if unknown:
         raise ValueError(f"unknown rigid motions {unknown}; choose from {list(RIGID_MOTIONS)}")
+    if not motions:
+        raise ValueError(f"motions is empty: choose one or more from {list(RIGID_MOTIONS)}")
+    if not np.isfinite(x_axis):
+        raise ValueError(f"x_axis must be finite, got {x_axis!r}")
+    rolls = "roll" in motions
+    if rolls and grid.two_dimensional:
+        raise ValueError(
+            "roll needs a span: a two-dimensional grid (an airfoil) has y = 0 everywhere, "
+            "so Z = -y would be zero; use heave and pitch"
+        )
+    symmetry = None
+    if grid.symmetric:
+        if rolls and len(set(motions)) > 1:
+            raise ValueError(
+                f"motions {list(motions)} mix roll (antisymmetric) with heave or pitch "
+                "(symmetric) on a grid with a symmetry plane, where one Modes holds one "
+                "symmetry: make two Modes, rigid_modes(grid, x_axis, ('heave', 'pitch')) for "
+                "a matrix built with antisymmetric=False and rigid_modes(grid, x_axis, "
+                "('roll',)) for one with antisymmetric=True"
+            )
+        symmetry = Symmetry.ANTISYMMETRIC if rolls else Symmetry.SYMMETRIC
     shapes = {
         "heave": (lambda x, y: np.ones_like(x), lambda x, y: np.zeros_like(x)),
         "pitch": (lambda x, y: -(x - x_axis), lambda x, y: -np.ones_like(x)),
@@ -172,7 +239,7 @@ def rigid_modes(grid: BoxGrid, x_axis: float, motions: Sequence[str] = ("heave",
     def slope(x, y):
         return np.column_stack([shapes[m][1](x, y) for m in motions])
 
-    return Modes.from_function(grid, z, slope, tuple(motions))
+    return Modes.from_function(grid, z, slope, motions, symmetry=symmetry)
 
 
 def generalized_forces(modes: Modes, dcp: ArrayLike) -> NDArray[np.complex128]:
@@ -188,6 +255,29 @@ def generalized_forces(modes: Modes, dcp: ArrayLike) -> NDArray[np.complex128]:
     whole = 2.0 if modes.grid.symmetric else 1.0
     weights = modes.load_z * modes.grid.areas[:, None]
     return whole * np.tensordot(weights, dcp, axes=(0, 0))
+
+
+def _symmetry(grid: BoxGrid, symmetry: Symmetry | int | None) -> Symmetry:
+    """The symmetry of modes on ``grid``: given, or the grid's default; checked."""
+    if symmetry is None:
+        return Symmetry.SYMMETRIC if grid.symmetric else Symmetry.NONE
+    symmetry = Symmetry.of(symmetry)
+    if grid.symmetric and symmetry is Symmetry.NONE:
+        raise ValueError(
+            "symmetry=Symmetry.NONE on a grid with a symmetry plane, which holds the "
+            "starboard half of a symmetric or an antisymmetric motion: pass "
+            "Symmetry.SYMMETRIC (heave, pitch, bending) or Symmetry.ANTISYMMETRIC (roll), "
+            "one Modes for each, or use a full-span grid for motion of no symmetry"
+        )
+    if not grid.symmetric and symmetry is not Symmetry.NONE:
+        kind = "two-dimensional" if grid.two_dimensional else "full-span"
+        raise ValueError(
+            f"symmetry=Symmetry.{symmetry.name} on a {kind} grid, which holds every box: its "
+            "modes may move in any way, and their symmetry is Symmetry.NONE (the default "
+            "there); SYMMETRIC and ANTISYMMETRIC are for grids with a symmetry plane "
+            "(symmetric=True)"
+        )
+    return symmetry
 
 
 def _columns(values: ArrayLike) -> NDArray[np.float64]:

@@ -119,9 +119,14 @@ def test_sequences_of_mach_and_k(table):
 
 
 def test_grid_outside_the_table_says_what_to_change(table):
-    slender = Planform.rectangle(1.0, 1.0).grid(60, 1)  # quarter-chord spacing 0.008 strips
-    with pytest.raises(ValueError, match="fewer spanwise strips"):
-        normalwash_matrix(slender, table, mach=0.5, k=0.5, ref_chord=1.0)
+    # Boxes 1/60 long on strips 1 wide: downwash and load points 0.0083 strip widths apart,
+    # below the table's 0.05. Narrower strips (X = dx / lambda grows) are the remedy.
+    short = Planform.rectangle(1.0, 1.0).grid(60, 1)
+    with pytest.raises(ValueError, match=r"narrower strips \(strip width <= 0.167: more spanwise"):
+        normalwash_matrix(short, table, mach=0.5, k=0.5, ref_chord=1.0)
+    normalwash_matrix(
+        Planform.rectangle(1.0, 1.0).grid(60, 6), table, mach=0.5, k=0.5, ref_chord=1.0
+    )
     many = Planform.rectangle(1.0, 10.0).grid(2, 40)  # 80 strips full span
     with pytest.raises(ValueError, match="strips"):
         normalwash_matrix(many, table, mach=0.5, k=0.1, ref_chord=1.0)

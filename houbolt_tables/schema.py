@@ -45,7 +45,8 @@ from __future__ import annotations
 import hashlib
 import json
 import re
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
@@ -118,31 +119,11 @@ def kappa_coordinate(kappa: ArrayLike, kappa0: float, kappa1: float) -> NDArray[
     return np.arcsinh(kappa / kappa0) + kappa / kappa1
 
 
-def kappa_from_coordinate(tau: ArrayLike, kappa0: float, kappa1: float) -> NDArray[np.float64]:
-    """Inverse of :func:`kappa_coordinate` (Newton's method; it is odd and monotone)."""
-    tau = np.asarray(tau, dtype=float)
-    sign, tau = np.sign(tau), np.abs(tau)
-    kappa = np.minimum(kappa0 * np.sinh(tau), kappa1 * tau)
-    for _ in range(60):
-        step = (kappa_coordinate(kappa, kappa0, kappa1) - tau) / (
-            1.0 / np.sqrt(kappa0**2 + kappa**2) + 1.0 / kappa1
-        )
-        kappa = np.maximum(kappa - step, 0.0)
-        if np.all(np.abs(step) <= 1e-15 * np.maximum(kappa, kappa0)):
-            break
-    return sign * kappa
-
-
 def mach_coordinate(mach: ArrayLike) -> NDArray[np.float64]:
     """``sigma = atanh(M)``: terms like 1/(1 - M) and 1/(1 + M), both in the
     kernel, become exponentials in sigma, so pad nodes below M = 0 are as
     smooth as those near the top."""
     return np.arctanh(np.asarray(mach, dtype=float))
-
-
-def mach_from_coordinate(sigma: ArrayLike) -> NDArray[np.float64]:
-    """Inverse of :func:`mach_coordinate`."""
-    return np.tanh(np.asarray(sigma, dtype=float))
 
 
 def array_digest(values: NDArray) -> str:
@@ -159,7 +140,10 @@ class TableContents:
     u: NDArray[np.float64]
     tau: NDArray[np.float64]
     sigma: NDArray[np.float64]
-    values: NDArray[np.complex64]  # (side, n, tau, sigma, u)
+    x_abs: NDArray[np.float64]  # |X| = exp(u) at the u nodes
+    kappa: NDArray[np.float64]  # kappa at the tau nodes
+    mach: NDArray[np.float64]  # M = tanh(sigma) at the sigma nodes
+    values: NDArray[np.complex64] | None  # (side, n, tau, sigma, u); None: not read
     tau_wake: NDArray[np.float64]
     wake: NDArray[np.float64]  # (n, tau_wake)
     attrs: dict[str, Any]
@@ -168,7 +152,17 @@ class TableContents:
 
     @property
     def has_bridge(self) -> bool:
-        return self.bridge is not None
+        return self.x_bridge is not None
+
+    @property
+    def shape(self) -> tuple[int, ...]:
+        """Shape of ``values``: (side, n, tau, sigma, u)."""
+        return (2, len(self.n), len(self.tau), len(self.sigma), len(self.u))
+
+    @property
+    def bridge_shape(self) -> tuple[int, ...]:
+        """Shape of ``bridge``: (n_bridge, tau, sigma, x_bridge); n_bridge = 1 .. n_max."""
+        return (len(self.n) - 1, len(self.tau), len(self.sigma), len(self.x_bridge))
 
     @property
     def checked(self) -> tuple[str, ...]:
@@ -191,9 +185,9 @@ class TableContents:
             "tau": self.tau,
             "sigma": self.sigma,
             "u": self.u,
-            "kappa": kappa_from_coordinate(self.tau, self.kappa0, self.kappa1),
-            "mach": mach_from_coordinate(self.sigma),
-            "x_abs": np.exp(self.u),
+            "kappa": self.kappa,
+            "mach": self.mach,
+            "x_abs": self.x_abs,
             "t_real": self.values.real.astype(np.float32),
             "t_imag": self.values.imag.astype(np.float32),
             WAKE_AXIS: self.tau_wake,
@@ -201,7 +195,7 @@ class TableContents:
         }
         if self.has_bridge:
             arrays.update(
-                n_bridge=np.arange(1, len(self.bridge) + 1, dtype=np.int32),
+                n_bridge=np.arange(1, len(self.n), dtype=np.int32),
                 x_bridge=self.x_bridge,
                 bridge_real=self.bridge.real.astype(np.float32),
                 bridge_imag=self.bridge.imag.astype(np.float32),
@@ -274,15 +268,32 @@ def attrs_digest(attrs: dict[str, Any]) -> str:
     return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
 
 
-def read(path) -> TableContents:
+_PIECE = 8 << 20
+
+#: The large arrays: read as lookups need them (``read(path, data=False)``), and
+#: checked whole by :func:`check_data`.
+DEFERRED = (*DATA, *BRIDGE_DATA)
+
+
+def read(path, *, data: bool = True) -> TableContents:
     """Read and check a table file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    data : bool
+        Read and check the tabulated arrays (``values``, ``bridge``). False: read
+        the attributes, axes and wake only (each checked against its checksum),
+        and leave ``values`` and ``bridge`` None, for :func:`read_values` and
+        :func:`read_bridge` to read as needed and :func:`check_data` to check.
 
     Raises
     ------
     TableFormatError
         If the file is not HDF5, not a table, of another format major
         version or tabulated quantity, incomplete, or if its attributes or
-        any array fail their checksums.
+        any array read fail their checksums.
     FileNotFoundError
         If there is no file at ``path``.
     """
@@ -300,23 +311,116 @@ def read(path) -> TableContents:
         return CHECKED
 
     attrs, arrays = read_checked(
-        path, FORMAT_NAME, FORMAT_VERSION, REQUIRED_ATTRS, expected, datasets, (*CHECKED, *BRIDGE)
+        path,
+        FORMAT_NAME,
+        FORMAT_VERSION,
+        REQUIRED_ATTRS,
+        expected,
+        datasets,
+        (*CHECKED, *BRIDGE),
+        deferred=() if data else DEFERRED,
     )
-    bridge = None
-    if "bridge_real" in arrays:
-        bridge = (arrays["bridge_real"] + 1j * arrays["bridge_imag"]).astype(np.complex64)
+    values = bridge = None
+    if data:
+        values = (arrays["t_real"] + 1j * arrays["t_imag"]).astype(np.complex64)
+        if "bridge_real" in arrays:
+            bridge = (arrays["bridge_real"] + 1j * arrays["bridge_imag"]).astype(np.complex64)
     return TableContents(
         n=arrays["n"],
         u=arrays["u"],
         tau=arrays["tau"],
         sigma=arrays["sigma"],
-        values=(arrays["t_real"] + 1j * arrays["t_imag"]).astype(np.complex64),
+        x_abs=arrays["x_abs"],
+        kappa=arrays["kappa"],
+        mach=arrays["mach"],
+        values=values,
         tau_wake=arrays[WAKE_AXIS],
         wake=arrays[WAKE],
         attrs=attrs,
         x_bridge=arrays.get("x_bridge"),
         bridge=bridge,
     )
+
+
+def read_values(path, out: NDArray[np.complex64], first: int) -> None:
+    """Read ``T`` of the strip offsets ``first .. first + out.shape[1] - 1`` into ``out``
+    (shape (side, count, tau, sigma, u)), one stored chunk (side, n) at a time, so that
+    nothing larger than a chunk is held twice.
+
+    Raises
+    ------
+    TableFormatError
+        If a chunk fails HDF5's checksum or cannot be read.
+    """
+    import h5py
+
+    with _reading(path, "t_real, t_imag"), h5py.File(path, "r") as f:
+        real, imag = f["t_real"], f["t_imag"]
+        for side in range(out.shape[0]):
+            for i in range(out.shape[1]):
+                out[side, i].real = real[side, first + i]
+                out[side, i].imag = imag[side, first + i]
+
+
+def read_bridge(path, shape: tuple[int, ...]) -> NDArray[np.complex64]:
+    """``T_bridge`` of a file whose attributes name a bridge, shape ``shape``.
+
+    Raises
+    ------
+    TableFormatError
+        If a chunk fails HDF5's checksum or cannot be read.
+    """
+    import h5py
+
+    bridge = np.empty(shape, dtype=np.complex64)
+    with _reading(path, "bridge_real, bridge_imag"), h5py.File(path, "r") as f:
+        bridge.real = f["bridge_real"][()]
+        bridge.imag = f["bridge_imag"][()]
+    return bridge
+
+
+def check_data(path) -> None:
+    """Check the large arrays of a table file (those :func:`read` with ``data=False``
+    leaves out) against their stored checksums, reading them piece by piece.
+
+    Raises
+    ------
+    TableFormatError
+        If one fails its checksum or cannot be read.
+    """
+    import h5py
+
+    with _reading(path, "data arrays"), h5py.File(path, "r") as f:
+        digests = json.loads(read_attrs(f)["data_sha256"])
+        for name in DEFERRED:
+            if name not in digests:
+                continue
+            dset = f[name]
+            digest = hashlib.sha256()
+            # Read in C-ordered pieces of whole chunks (leading axes of chunk length 1),
+            # of at most _PIECE bytes where chunks allow: the running digest is that of
+            # array_digest(dset[()]).
+            lead = next(i for i, c in enumerate(dset.chunks or (0,)) if c != 1)
+            while lead and np.prod(dset.shape[lead - 1 :]) * dset.dtype.itemsize <= _PIECE:
+                lead -= 1
+            for index in np.ndindex(*dset.shape[:lead]):
+                piece = np.ascontiguousarray(dset[index])
+                digest.update(piece.astype(piece.dtype.newbyteorder("<"), copy=False))
+            if digest.hexdigest() != digests[name]:
+                raise TableFormatError(f"{path}: checksum mismatch in dataset '{name}'")
+
+
+@contextmanager
+def _reading(path, what: str) -> Iterator[None]:
+    """Turn whatever a damaged file makes h5py raise into a TableFormatError."""
+    try:
+        yield
+    except (TableFormatError, FileNotFoundError):
+        raise
+    except Exception as exc:
+        raise TableFormatError(
+            f"{path}: damaged table: cannot read {what} ({type(exc).__name__}: {exc})"
+        ) from exc
 
 
 def read_checked(
@@ -327,6 +431,8 @@ def read_checked(
     expected: dict[str, str],
     datasets: Callable[[dict[str, Any]], tuple[str, ...]],
     known: tuple[str, ...] = (),
+    *,
+    deferred: tuple[str, ...] = (),
 ) -> tuple[dict[str, Any], dict[str, NDArray]]:
     """Open a table file of any of the package's formats and check it whole.
 
@@ -335,7 +441,8 @@ def read_checked(
     version's additions) unless they name one of ``known``, the datasets this
     reader knows but was not told to read (the file contradicts itself).
     ``expected`` holds attribute values the reader insists on, compared after
-    ``datasets`` was called.
+    ``datasets`` was called. Of the named arrays, those in ``deferred`` are
+    neither read nor checked here (the caller reads and checks them later).
 
     Raises
     ------
@@ -359,7 +466,8 @@ def read_checked(
             _check_format(path, attrs, format_name, format_version, required)
             names = datasets(attrs)
             _check_values(path, attrs, expected)
-            arrays = {name: f[name][()] for name in names}
+            arrays = {name: f[name][()] for name in names if name not in deferred}
+            missing = [name for name in names if name in deferred and name not in f]
     except TableFormatError:
         raise
     except Exception as exc:  # whatever a damaged file makes h5py raise
@@ -367,10 +475,10 @@ def read_checked(
             f"{path}: damaged or incomplete table ({type(exc).__name__}: {exc})"
         ) from exc
     digests = json.loads(attrs["data_sha256"])
-    if not set(arrays) <= set(digests) or set(digests) - set(arrays) & set(known):
+    if missing or not set(names) <= set(digests) or set(digests) - set(names) & set(known):
         raise TableFormatError(
             f"{path}: damaged or incomplete table (checksums listed for {sorted(digests)}, "
-            f"datasets read {sorted(arrays)})"
+            f"datasets {sorted(names)}{', missing ' + str(missing) if missing else ''})"
         )
     for name in arrays:
         if digests[name] != array_digest(arrays[name]):

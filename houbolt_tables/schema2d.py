@@ -79,17 +79,14 @@ def mach_coordinate(mach) -> NDArray[np.float64]:
     return np.sqrt(np.arctanh(np.asarray(mach, dtype=float)))
 
 
-def mach_from_coordinate(s) -> NDArray[np.float64]:
-    """Inverse of :func:`mach_coordinate`."""
-    return np.tanh(np.asarray(s, dtype=float) ** 2)
-
-
 @dataclass(frozen=True)
 class AirfoilTableContents:
     """Everything a 2-D table file holds, in memory."""
 
     s: NDArray[np.float64]
     u: NDArray[np.float64]
+    mach: NDArray[np.float64]  # M = tanh(s^2) at the s nodes
+    q_abs: NDArray[np.float64]  # |q| = exp(u) at the u nodes
     values: NDArray[np.complex128]  # (side, s, u)
     attrs: dict[str, Any]
 
@@ -99,8 +96,8 @@ class AirfoilTableContents:
             "side": np.array([-1, 1], dtype=np.int8),
             "s": self.s,
             "u": self.u,
-            "mach": mach_from_coordinate(self.s),
-            "q_abs": np.exp(self.u),
+            "mach": self.mach,
+            "q_abs": self.q_abs,
             "t_real": np.ascontiguousarray(self.values.real),
             "t_imag": np.ascontiguousarray(self.values.imag),
         }
@@ -154,6 +151,8 @@ def read(path) -> AirfoilTableContents:
     return AirfoilTableContents(
         s=arrays["s"],
         u=arrays["u"],
+        mach=arrays["mach"],
+        q_abs=arrays["q_abs"],
         values=arrays["t_real"] + 1j * arrays["t_imag"],
         attrs=attrs,
     )

@@ -7,6 +7,8 @@ folder beside the target (``<target>.parts/``), so an interrupted build
 missing. Only when every chunk is there is the table assembled, checked
 against the direct kernel at random points, written to a temporary name and
 renamed to the target: a file at the target path is always complete.
+Ctrl-C raises :class:`BuildInterrupted` (a ``KeyboardInterrupt``) saying how
+many chunks are kept for the rerun.
 
 Chunks are computed by joblib workers (``backend="loky"``, local processes)
 or on a Dask cluster through joblib's Dask backend (``backend="dask"``);
@@ -17,10 +19,15 @@ number of workers or the order in which chunks finish.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import logging
 import os
+import signal
+import warnings
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import joblib
 import numpy as np
@@ -29,11 +36,92 @@ from tqdm.auto import tqdm
 from houbolt_tables import __version__, schema, transform
 from houbolt_tables.table import KernelTable
 from tablegen.kernel import kbar, kbar_row, wake_constant
-from tablegen.spec import TableSpec
+from tablegen.spec import JsonSpec, TableSpec
+from tablegen.spec2d import AirfoilTableSpec
 
 log = logging.getLogger(__name__)
 
 _SPEC_FILE = "spec.json"
+_CHECK_BLOCK = 250  # direct-kernel points per step of the error check's progress bar
+
+
+class BuildInterrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`generate`: the finished chunks are kept in ``parts``.
+
+    A ``KeyboardInterrupt``, so that it stops whatever called :func:`generate`
+    as Ctrl-C does, with what a rerun needs to know.
+
+    Attributes
+    ----------
+    parts : Path
+        The chunk cache (``<path>.parts``).
+    kept, total : int
+        Chunks saved there, and chunks of the whole table.
+    """
+
+    def __init__(self, parts: Path, kept: int, total: int) -> None:
+        super().__init__(
+            f"{kept} of {total} chunks kept in {parts}/; call generate with the same spec "
+            "and path to resume"
+        )
+        self.parts, self.kept, self.total = parts, kept, total
+
+
+def shipped_specs() -> tuple[JsonSpec, ...]:
+    """The specs whose (name, version) are taken: the shipped tables and the ci tables."""
+    return (TableSpec.default(), TableSpec.ci(), AirfoilTableSpec.default(), AirfoilTableSpec.ci())
+
+
+def refuse_shipped_name(spec: JsonSpec, path: Path) -> None:
+    """Refuse to write a table under a shipped table's name unless it is that table.
+
+    A file's name and ``table_version`` say which data it holds; a different spec
+    under a shipped (name, version), or written to a shipped table's file name,
+    would pass for the shipped table.
+
+    Raises
+    ------
+    ValueError
+        If ``spec`` has a shipped spec's (name, version) but other contents, or
+        ``path`` is named like a shipped table and ``spec`` is not that table's.
+    """
+    for shipped in shipped_specs():
+        if spec == shipped:
+            continue
+        if (spec.name, spec.version) == (shipped.name, shipped.version):
+            if type(spec) is type(shipped):
+                differ = [
+                    f.name
+                    for f in dataclasses.fields(spec)
+                    if getattr(spec, f.name) != getattr(shipped, f.name)
+                ]
+                what = f"differs in {', '.join(differ)}"
+            else:
+                kinds = f"{type(spec).__name__}, that table {type(shipped).__name__}"
+                what = f"is of another kind ({kinds})"
+            raise ValueError(
+                f"spec name {spec.name!r} version {spec.version!r} is the shipped table "
+                f"{shipped.filename}, but this spec {what}: give it its own name "
+                f"(the spec's 'name' field)"
+            )
+        if path.name == shipped.filename:
+            raise ValueError(
+                f"{path}: the file name of the shipped table {shipped.name} {shipped.version}, "
+                f"and this spec ({spec.filename}) is not that table's: write to another "
+                f"name, such as {path.with_name(spec.filename)}"
+            )
+
+
+def write_atomic(path: Path, write: Callable[[Path, Any], None], contents: Any) -> None:
+    """``write(tmp, contents)`` to ``<path>.tmp``, then rename it to ``path``; on any
+    failure (Ctrl-C included) the temporary is removed and ``path`` left as it was."""
+    tmp = path.with_name(path.name + ".tmp")
+    try:
+        write(tmp, contents)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
 
 
 def compute_chunk(spec: TableSpec, n: int, k_first: int) -> np.ndarray:
@@ -45,8 +133,7 @@ def compute_chunk(spec: TableSpec, n: int, k_first: int) -> np.ndarray:
     shares the quadrature of the whole row.
     """
     kappas = spec.kappa[k_first : k_first + spec.kappa_block]
-    x_abs = np.exp(spec.u)
-    x = np.concatenate([-x_abs, x_abs])
+    x = np.concatenate([-spec.x_abs, spec.x_abs])
     bridge = spec.x_bridge if n > 0 else np.empty(0)
     out = np.full((len(kappas), len(spec.sigma), len(x) + len(spec.x_bridge)), np.nan, complex)
     for i, kappa in enumerate(kappas):
@@ -119,6 +206,12 @@ def _parallel_context(backend: str, client):
 
             client = get_client()  # raises ValueError when there is no cluster
         return joblib.parallel_config(backend="dask", client=client)
+    if backend == "loky":
+        # Ctrl-C in a terminal signals the workers too (one process group): they leave
+        # it to this process, which stops them, instead of each printing a traceback.
+        return joblib.parallel_config(
+            backend="loky", initializer=signal.signal, initargs=(signal.SIGINT, signal.SIG_IGN)
+        )
     return joblib.parallel_config(backend=backend)
 
 
@@ -136,10 +229,12 @@ def generate(
     Parameters
     ----------
     spec : TableSpec
-        What to tabulate.
+        What to tabulate. A spec with a shipped table's (name, version) must be
+        that table's spec (:func:`refuse_shipped_name`).
     path : str or Path
-        The table file to write. Chunks are cached in ``<path>.parts/`` until
-        the file is complete; a rerun after an interruption resumes there.
+        The table file to write (its folder is created if missing). Chunks are
+        cached in ``<path>.parts/`` until the file is complete; a rerun after an
+        interruption resumes there.
     n_jobs : int
         joblib workers (-1: all cores; for Dask, the cluster decides).
     backend : {"loky", "dask", "threading", "sequential"}
@@ -148,14 +243,24 @@ def generate(
     client : dask.distributed.Client, optional
         The cluster to use with ``backend="dask"``.
     progress : bool
-        Show a tqdm progress bar (chunks done, ETA).
+        Show tqdm progress bars on stderr: chunks done (with ETA), then the
+        points of the error check against the direct kernel.
 
     Returns
     -------
     Path
         ``path``, written atomically.
+
+    Raises
+    ------
+    BuildInterrupted
+        On Ctrl-C, with the number of chunks kept for the rerun.
+    ValueError
+        If ``spec`` takes a shipped table's name, or ``<path>.parts/`` holds
+        another spec's chunks.
     """
     path = Path(path)
+    refuse_shipped_name(spec, path)
     parts = path.with_name(path.name + ".parts")
     _open_cache(parts, spec)
     values = np.empty(spec.shape, dtype=complex)
@@ -181,34 +286,42 @@ def generate(
         else:
             place(n, k, cached)
     total = len(spec.chunks())
-    log.info(
-        "%s: %d of %d chunks cached, %d to compute", path, total - len(missing), total, len(missing)
-    )
-    if missing:
-        spec_json = spec.to_json()
-        with _parallel_context(backend, client):
-            results = joblib.Parallel(n_jobs=n_jobs, return_as="generator_unordered")(
-                joblib.delayed(_chunk_task)(spec_json, n, k) for n, k in missing
-            )
-            bar = tqdm(
-                results,
-                total=total,
-                initial=total - len(missing),
-                unit="chunk",
-                desc=path.name,
-                disable=not progress,
-            )
-            for n, k, chunk in bar:
-                _save_atomic(_chunk_path(parts, n, k), chunk)
-                place(n, k, chunk)
-    # The pad below kappa = 0 mirrors the computed nodes: T(-kappa) = conj(T(kappa)).
-    pad = spec.pad
-    values[:, :, :pad] = np.conj(values[:, :, 2 * pad : pad : -1])
-    bridge[:, :pad] = np.conj(bridge[:, 2 * pad : pad : -1])
-    contents = _assemble(spec, values, bridge)
-    tmp = path.with_name(path.name + ".tmp")
-    schema.write(tmp, contents)
-    os.replace(tmp, path)
+    kept = total - len(missing)
+    log.info("%s: %d of %d chunks cached, %d to compute", path, kept, total, len(missing))
+    try:
+        if missing:
+            spec_json = spec.to_json()
+            with (
+                _parallel_context(backend, client),
+                tqdm(
+                    total=total, initial=kept, unit="chunk", desc=path.name, disable=not progress
+                ) as bar,
+            ):
+                results = joblib.Parallel(n_jobs=n_jobs, return_as="generator_unordered")(
+                    joblib.delayed(_chunk_task)(spec_json, n, k) for n, k in missing
+                )
+                try:
+                    for n, k, chunk in results:
+                        _save_atomic(_chunk_path(parts, n, k), chunk)
+                        kept += 1
+                        place(n, k, chunk)
+                        bar.update()
+                finally:
+                    # Ctrl-C here rather than in joblib's wait leaves the generator open:
+                    # closing it cancels the tasks still running, without joblib's
+                    # warning that their results went unused (the rerun computes them).
+                    with warnings.catch_warnings():
+                        warnings.filterwarnings("ignore", category=UserWarning, module="joblib")
+                        results.close()
+        # The pad below kappa = 0 mirrors the computed nodes: T(-kappa) = conj(T(kappa)).
+        pad = spec.pad
+        values[:, :, :pad] = np.conj(values[:, :, 2 * pad : pad : -1])
+        bridge[:, :pad] = np.conj(bridge[:, 2 * pad : pad : -1])
+        contents = _assemble(spec, values, bridge, progress)
+        log.info("%s: writing", path)
+        write_atomic(path, schema.write, contents)
+    except KeyboardInterrupt as exc:
+        raise BuildInterrupted(parts, kept, total) from exc
     for chunk in parts.iterdir():
         chunk.unlink()
     parts.rmdir()
@@ -216,11 +329,11 @@ def generate(
     return path
 
 
-def _assemble(spec: TableSpec, values: np.ndarray, bridge: np.ndarray) -> schema.TableContents:
+def _assemble(
+    spec: TableSpec, values: np.ndarray, bridge: np.ndarray, progress: bool = False
+) -> schema.TableContents:
     """File contents from the chunk values, with the measured interpolation error."""
-    tau_wake = spec.tau_wake
-    kappa_wake = schema.kappa_from_coordinate(tau_wake, spec.kappa0, spec.kappa1)
-    wake = wake_constant(spec.n[:, None], np.abs(kappa_wake)[None, :])  # even in kappa
+    wake = wake_constant(spec.n[:, None], np.abs(spec.kappa_wake)[None, :])  # even in kappa
     attrs = {
         "table_version": spec.version,
         "spec": spec.to_json(),
@@ -246,14 +359,18 @@ def _assemble(spec: TableSpec, values: np.ndarray, bridge: np.ndarray) -> schema
         u=spec.u,
         tau=spec.tau,
         sigma=spec.sigma,
+        x_abs=spec.x_abs,
+        kappa=spec.kappa,
+        mach=spec.mach,
         values=values.astype(np.complex64),
-        tau_wake=tau_wake,
+        tau_wake=spec.tau_wake,
         wake=wake,
         attrs=attrs,
         x_bridge=spec.x_bridge if spec.has_bridge else None,
         bridge=bridge.astype(np.complex64) if spec.has_bridge else None,
     )
-    attrs["interpolation_error"] = json.dumps(measure_error(KernelTable(contents), spec))
+    error = measure_error(KernelTable(contents), spec, progress=progress)
+    attrs["interpolation_error"] = json.dumps(error)
     return contents
 
 
@@ -282,22 +399,62 @@ def random_bridge_points(spec: TableSpec, count: int, seed: int) -> tuple[np.nda
     return rng.uniform(-spec.x_min, spec.x_min, count), np.maximum(n, 1), kappa, mach
 
 
-def measure_error(table: KernelTable, spec: TableSpec, seed: int = 0) -> dict:
+def in_blocks(
+    direct: Callable[..., np.ndarray], points: tuple[np.ndarray, ...], bar: tqdm
+) -> np.ndarray:
+    """``direct(*points)``, ``_CHECK_BLOCK`` points at a time, each block counted on ``bar``.
+
+    The direct kernels (:func:`tablegen.kernel.kbar`, :func:`tablegen.kernel2d.kbar2d`)
+    run one quadrature per distinct (n, kappa, M) or (kappa, M), and random points
+    never share one: the blocks change no value, nor the error stored in the file.
+    """
+    out = np.empty(len(points[0]), dtype=complex)
+    for start in range(0, len(out), _CHECK_BLOCK):
+        block = slice(start, start + _CHECK_BLOCK)
+        out[block] = direct(*(p[block] for p in points))
+        bar.update(len(out[block]))
+    return out
+
+
+def measure_error(
+    table: KernelTable, spec: TableSpec, seed: int = 0, *, progress: bool = False
+) -> dict:
     """Interpolation error of ``table`` against the direct kernel at random points
-    (and, with a bridge, as many again in the bridge's domain)."""
+    (and, with a bridge, as many again in the bridge's domain).
+
+    Parameters
+    ----------
+    table : KernelTable
+        The table to check.
+    spec : TableSpec
+        Its spec: the domain the points are drawn from and their number.
+    seed : int
+        Seed of the random points.
+    progress : bool
+        Count the points on a tqdm bar (stderr): the direct kernel takes about a
+        millisecond a point, seconds for a whole check.
+
+    Returns
+    -------
+    dict
+        The metric, the number of points, the seed, and the ``max`` and ``p99``
+        of the error (and ``bridge_max``), to three digits.
+    """
     points = random_points(spec, spec.check_points, seed)
-    metric = error_metric(table.kbar(*points), kbar(*points))
-    # Three digits: enough to state the accuracy, and the file's bytes do not
-    # follow round-off changes in the lookup code.
-    error = {
-        "metric": "|F_table - F| / (|F| + 0.01)",
-        "points": spec.check_points,
-        "seed": seed,
-        "max": float(f"{metric.max():.3g}"),
-        "p99": float(f"{np.quantile(metric, 0.99):.3g}"),
-    }
-    if spec.has_bridge:
-        points = random_bridge_points(spec, spec.check_points, seed)
-        metric = error_metric(table.kbar(*points), kbar(*points))
-        error["bridge_max"] = float(f"{metric.max():.3g}")
+    bridge = random_bridge_points(spec, spec.check_points, seed) if spec.has_bridge else None
+    total = spec.check_points * (1 if bridge is None else 2)
+    with tqdm(total=total, unit="point", desc="error check", disable=not progress) as bar:
+        metric = error_metric(table.kbar(*points), in_blocks(kbar, points, bar))
+        # Three digits: enough to state the accuracy, and the file's bytes do not
+        # follow round-off changes in the lookup code.
+        error = {
+            "metric": "|F_table - F| / (|F| + 0.01)",
+            "points": spec.check_points,
+            "seed": seed,
+            "max": float(f"{metric.max():.3g}"),
+            "p99": float(f"{np.quantile(metric, 0.99):.3g}"),
+        }
+        if bridge is not None:
+            metric = error_metric(table.kbar(*bridge), in_blocks(kbar, bridge, bar))
+            error["bridge_max"] = float(f"{metric.max():.3g}")
     return error

@@ -12,15 +12,16 @@ from __future__ import annotations
 
 import json
 import logging
-import os
 from pathlib import Path
 
 import joblib
 import numpy as np
+from tqdm.auto import tqdm
 
 from houbolt_tables import __version__, schema2d, transform2d
 from houbolt_tables.kernel2d import singular_part
 from houbolt_tables.table2d import AirfoilKernelTable
+from tablegen.generate import in_blocks, refuse_shipped_name, write_atomic
 from tablegen.kernel2d import kbar2d, remainder_row
 from tablegen.spec2d import AirfoilTableSpec
 
@@ -29,7 +30,7 @@ log = logging.getLogger(__name__)
 
 def compute_row(spec: AirfoilTableSpec, mach: float) -> np.ndarray:
     """``T2`` at one Mach node: shape (side, u), upstream then downstream."""
-    q_abs = np.exp(spec.u)
+    q_abs = spec.q_abs
     q = np.concatenate([-q_abs, q_abs])
     f = singular_part(q, 1.0, mach)
     if mach > 0:
@@ -38,30 +39,52 @@ def compute_row(spec: AirfoilTableSpec, mach: float) -> np.ndarray:
 
 
 def generate_airfoil(
-    spec: AirfoilTableSpec, path: str | Path, n_jobs: int = -1, backend: str = "loky"
+    spec: AirfoilTableSpec,
+    path: str | Path,
+    n_jobs: int = -1,
+    backend: str = "loky",
+    *,
+    progress: bool = True,
 ) -> Path:
     """Build the 2-D table ``spec`` into ``path`` (written atomically).
 
     Parameters
     ----------
     spec : AirfoilTableSpec
-        What to tabulate.
+        What to tabulate. A spec with a shipped table's (name, version) must be
+        that table's spec (:func:`tablegen.generate.refuse_shipped_name`).
     path : str or Path
-        The table file to write.
+        The table file to write (its folder is created if missing).
     n_jobs : int
         joblib workers (-1: all cores).
     backend : str
         joblib backend.
+    progress : bool
+        Show tqdm progress bars on stderr: Mach rows done, then the points of
+        the error check against the direct kernel.
 
     Returns
     -------
     Path
+
+    Raises
+    ------
+    ValueError
+        If ``spec`` takes a shipped table's name.
     """
     path = Path(path)
-    with joblib.parallel_config(backend=backend):
-        rows = joblib.Parallel(n_jobs=n_jobs)(
+    refuse_shipped_name(spec, path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with (
+        joblib.parallel_config(backend=backend),
+        tqdm(total=len(spec.mach), unit="row", desc=path.name, disable=not progress) as bar,
+    ):
+        rows = []
+        for row in joblib.Parallel(n_jobs=n_jobs, return_as="generator")(
             joblib.delayed(compute_row)(spec, float(m)) for m in spec.mach
-        )
+        ):
+            rows.append(row)
+            bar.update()
     values = np.stack(rows, axis=1)  # (side, s, u)
     attrs = {
         "table_version": spec.version,
@@ -78,11 +101,13 @@ def generate_airfoil(
         "domain": json.dumps(spec.domain, sort_keys=True),
         "q_min": spec.q_min,
     }
-    contents = schema2d.AirfoilTableContents(s=spec.s, u=spec.u, values=values, attrs=attrs)
-    attrs["interpolation_error"] = json.dumps(measure_error(AirfoilKernelTable(contents), spec))
-    tmp = path.with_name(path.name + ".tmp")
-    schema2d.write(tmp, contents)
-    os.replace(tmp, path)
+    contents = schema2d.AirfoilTableContents(
+        s=spec.s, u=spec.u, mach=spec.mach, q_abs=spec.q_abs, values=values, attrs=attrs
+    )
+    error = measure_error(AirfoilKernelTable(contents), spec, progress=progress)
+    attrs["interpolation_error"] = json.dumps(error)
+    log.info("%s: writing", path)
+    write_atomic(path, schema2d.write, contents)
     log.info("%s: written", path)
     return path
 
@@ -102,14 +127,24 @@ def random_points(spec: AirfoilTableSpec, count: int, seed: int) -> tuple[np.nda
     return x, kappa, rng.uniform(0.0, spec.mach_max, count)
 
 
-def measure_error(table: AirfoilKernelTable, spec: AirfoilTableSpec, seed: int = 0) -> dict:
+_BELOW_Q_MIN_POINTS = 200
+
+
+def measure_error(
+    table: AirfoilKernelTable, spec: AirfoilTableSpec, seed: int = 0, *, progress: bool = False
+) -> dict:
     """Relative error of the lookup against the direct kernel: at random points, and
-    below q_min (where the constant rule applies), at |q| = q_min / 1000."""
+    below q_min (where the constant rule applies), at |q| = q_min / 1000.
+
+    ``progress`` counts the points on a tqdm bar (stderr).
+    """
     points = random_points(spec, spec.check_points, seed)
-    error = relative_error(table.kbar2d(*points), kbar2d(*points))
-    x, kappa, mach = random_points(spec, 200, seed + 1)
-    tiny = np.sign(x) * 1e-3 * spec.q_min / kappa
-    below = relative_error(table.kbar2d(tiny, kappa, mach), kbar2d(tiny, kappa, mach))
+    x, kappa, mach = random_points(spec, _BELOW_Q_MIN_POINTS, seed + 1)
+    tiny = (np.sign(x) * 1e-3 * spec.q_min / kappa, kappa, mach)
+    total = spec.check_points + _BELOW_Q_MIN_POINTS
+    with tqdm(total=total, unit="point", desc="error check", disable=not progress) as bar:
+        error = relative_error(table.kbar2d(*points), in_blocks(kbar2d, points, bar))
+        below = relative_error(table.kbar2d(*tiny), in_blocks(kbar2d, tiny, bar))
     return {
         "metric": "|F_table - F| / |F|",
         "points": spec.check_points,

@@ -331,6 +331,10 @@ def _strip_row(x: NDArray, n: int, kappa: float, mach: float) -> NDArray[np.comp
     )
     wake = wake_constant(n, kappa)
     p, q, x1 = p[inverse], q[inverse], x1[inverse]
+    # X = 0 (allowed for n != 0 only: there hbar_n is smooth at t = 0 and the first
+    # panel is scale0 > 0 long; for n = 0, scale0 = 0) takes the downstream form
+    # C_n - Q(0). It equals the upstream form P(0): P(0) + Q(0), the Fourier integral
+    # of the even hbar_n over the whole line, is C_n.
     return np.where(x < 0, np.exp(1j * kappa * x1) * p, np.exp(-1j * kappa * x1) * (wake - q))
 
 
@@ -360,7 +364,7 @@ def kbar_row(x: ArrayLike, n: int, kappa: float, mach: float) -> NDArray[np.comp
     there, and tables use such nodes to centre their interpolation stencils
     up to M = 0.
     """
-    x = _validate.offsets(x)
+    x = _validate.offsets(x, int(n))
     if not (-1.0 < mach < 1.0 and kappa >= 0):
         raise ValueError(f"kbar_row needs |mach| < 1 and kappa >= 0, got {mach}, {kappa}")
     return _strip_row(x, abs(int(n)), float(kappa), float(mach))
@@ -389,7 +393,8 @@ def kbar(x: ArrayLike, n: ArrayLike, kappa: ArrayLike, mach: ArrayLike) -> NDArr
     Parameters
     ----------
     x : array_like
-        Chordwise offset X = (x_downwash - x_load) / lambda, nonzero.
+        Chordwise offset X = (x_downwash - x_load) / lambda; nonzero where n = 0
+        (the load line). Off the load strip F is smooth through X = 0.
     n : array_like of int
         Strip offset (receiving strip minus loaded strip); F is even in n.
     kappa : array_like
@@ -408,11 +413,11 @@ def kbar(x: ArrayLike, n: ArrayLike, kappa: ArrayLike, mach: ArrayLike) -> NDArr
     Raises
     ------
     ValueError
-        If an argument is NaN or infinite, x = 0, n is not integer-valued,
-        kappa < 0, or M is outside [0, 1).
+        If an argument is NaN or infinite, x = 0 where n = 0, n is not
+        integer-valued, kappa < 0, or M is outside [0, 1).
     """
-    x = _validate.offsets(x)
     n = np.abs(_validate.strips(n))
+    x = _validate.offsets(x, n)
     kappa, mach = _validate.frequencies(kappa), _validate.machs(mach)
     return _by_rows(lambda xs, off, kap, m: _strip_row(xs, int(off), kap, m), x, n, kappa, mach)
 

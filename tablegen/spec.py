@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from houbolt_tables import schema
+from tablegen import nodes
 
 
 class JsonSpec:
@@ -170,10 +170,9 @@ class TableSpec(JsonSpec):
     # Nodes --------------------------------------------------------------
     # Each axis has ``x_nodes`` (etc.) nodes over its domain plus ``pad``
     # nodes beyond each end, so that every point inside has a centred stencil.
-
-    def _axis(self, lo: float, hi: float, count: int) -> np.ndarray:
-        step = (hi - lo) / (count - 1)
-        return lo + step * np.arange(-self.pad, count + self.pad)
+    # Every node, and every physical value at a node, comes from the spec through
+    # correctly rounded operations only (:mod:`tablegen.nodes`): the same bits on
+    # every machine, so that rebuilds evaluate the kernel at the same points.
 
     @property
     def n(self) -> np.ndarray:
@@ -181,7 +180,13 @@ class TableSpec(JsonSpec):
 
     @property
     def u(self) -> np.ndarray:
-        return self._axis(np.log(self.x_min), np.log(self.x_max), self.x_nodes)
+        lo, hi = nodes.log([self.x_min, self.x_max])
+        return nodes.uniform(lo, hi, self.x_nodes, self.pad)
+
+    @property
+    def x_abs(self) -> np.ndarray:
+        """|X| at the u nodes."""
+        return nodes.exp(self.u)
 
     @property
     def x_bridge(self) -> np.ndarray:
@@ -196,28 +201,36 @@ class TableSpec(JsonSpec):
         return self.bridge_nodes > 0 and self.n_max > 0
 
     @property
+    def _tau_top(self) -> float:
+        return nodes.kappa_coordinate(self.kappa_max, self.kappa0, self.kappa1)
+
+    @property
     def tau(self) -> np.ndarray:
-        top = float(schema.kappa_coordinate(self.kappa_max, self.kappa0, self.kappa1))
-        return self._axis(0.0, top, self.kappa_nodes)
+        return nodes.uniform(0.0, self._tau_top, self.kappa_nodes, self.pad)
 
     @property
     def tau_wake(self) -> np.ndarray:
-        top = float(schema.kappa_coordinate(self.kappa_max, self.kappa0, self.kappa1))
-        return self._axis(0.0, top, (self.kappa_nodes - 1) * self.wake_oversampling + 1)
+        count = (self.kappa_nodes - 1) * self.wake_oversampling + 1
+        return nodes.uniform(0.0, self._tau_top, count, self.pad)
 
     @property
     def sigma(self) -> np.ndarray:
-        return self._axis(0.0, float(schema.mach_coordinate(self.mach_max)), self.mach_nodes)
+        return nodes.uniform(0.0, float(nodes.atanh(self.mach_max)), self.mach_nodes, self.pad)
 
     @property
     def kappa(self) -> np.ndarray:
         """kappa at the tau nodes (negative on the mirrored pad below 0)."""
-        return schema.kappa_from_coordinate(self.tau, self.kappa0, self.kappa1)
+        return nodes.kappa_from_coordinate(self.tau, self.kappa0, self.kappa1)
+
+    @property
+    def kappa_wake(self) -> np.ndarray:
+        """kappa at the tau_wake nodes (negative on the pad below 0)."""
+        return nodes.kappa_from_coordinate(self.tau_wake, self.kappa0, self.kappa1)
 
     @property
     def mach(self) -> np.ndarray:
         """M at the sigma nodes (negative on the pad below 0)."""
-        return schema.mach_from_coordinate(self.sigma)
+        return nodes.tanh(self.sigma)
 
     @property
     def domain(self) -> dict[str, list[float]]:

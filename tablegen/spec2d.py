@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from houbolt_tables import schema2d
+from tablegen import nodes
 from tablegen.spec import JsonSpec
 
 
@@ -72,23 +72,32 @@ class AirfoilTableSpec(JsonSpec):
         """A small 2-D table for tests (about a second)."""
         return cls(name="houbolt-kbar2d-ci", q_max=8.0, u_step=0.2, mach_nodes=40, order=6)
 
+    # Nodes and their physical values come from correctly rounded operations only
+    # (:mod:`tablegen.nodes`): the same bits on every machine.
+
     @property
     def u(self) -> np.ndarray:
         """log|q| nodes: [log q_min, log q_max] plus ``pad`` beyond each end."""
-        lo, hi = np.log(self.q_min), np.log(self.q_max)
+        lo, hi = nodes.log([self.q_min, self.q_max])
         count = int(np.ceil((hi - lo) / self.u_step)) + 1
-        step = (hi - lo) / (count - 1)
-        return lo + step * np.arange(-self.pad, count + self.pad)
+        return nodes.uniform(lo, hi, count, self.pad)
+
+    @property
+    def q_abs(self) -> np.ndarray:
+        """|q| at the u nodes."""
+        return nodes.exp(self.u)
 
     @property
     def s(self) -> np.ndarray:
         """Mach-coordinate nodes from s = 0 (M = 0; stencils there are one-sided)."""
-        step = float(schema2d.mach_coordinate(self.mach_max)) / (self.mach_nodes - 1)
+        step = float(np.sqrt(nodes.atanh(self.mach_max))) / (self.mach_nodes - 1)
         return step * np.arange(self.mach_nodes + self.pad)
 
     @property
     def mach(self) -> np.ndarray:
-        return schema2d.mach_from_coordinate(self.s)
+        """M = tanh(s^2) at the s nodes."""
+        s = self.s
+        return nodes.tanh(s * s)
 
     @property
     def domain(self) -> dict[str, list[float]]:

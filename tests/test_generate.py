@@ -1,4 +1,5 @@
-"""The generator: determinism, resuming, the Dask backend, TableSpec.
+"""The generator: determinism, resuming, the Dask backend, TableSpec, progress,
+the names of custom tables.
 
 Comparing two runs of the generator is the point of the first three groups
 (builds that must agree byte for byte); the values of the table themselves are
@@ -24,6 +25,9 @@ import pytest
 from houbolt_tables import load_table
 from houbolt_tables.table import DEFAULT_TABLE
 from tablegen import TableSpec, generate
+from tablegen.generate2d import generate_airfoil
+from tablegen.kernel import kbar
+from tablegen.spec2d import AirfoilTableSpec
 
 # The module, not the function: ``tablegen.generate`` is the function once the
 # package has been imported, so ``import tablegen.generate as gen`` would give that.
@@ -65,23 +69,27 @@ class Interrupted(Exception):
     """Stands for Ctrl-C or a lost worker in an in-process build."""
 
 
-def interrupted_build(spec: TableSpec, path: Path, monkeypatch, after: int) -> None:
-    """Run ``generate`` in this process and make it fail after ``after`` chunks."""
+def interrupted_build(
+    spec: TableSpec, path: Path, monkeypatch, after: int, error: type[BaseException] = Interrupted
+) -> pytest.ExceptionInfo:
+    """Run ``generate`` in this process and make it fail after ``after`` chunks,
+    raising ``error`` (KeyboardInterrupt: Ctrl-C) from the next one."""
     real = gen.compute_chunk
     done = []
 
     def failing(spec_, n, k_first):
         if len(done) >= after:
-            raise Interrupted
+            raise error
         done.append((n, k_first))
         return real(spec_, n, k_first)
 
     monkeypatch.setattr(gen, "compute_chunk", failing)
-    with pytest.raises(Interrupted):
+    with pytest.raises(error) as info:
         generate(spec, path, n_jobs=1, backend="sequential", progress=False)
     monkeypatch.setattr(gen, "compute_chunk", real)
     assert not path.exists()
     assert len(cached_chunks(path)) == after
+    return info
 
 
 def count_computed(monkeypatch) -> list[tuple[int, int]]:
@@ -202,14 +210,66 @@ def test_corrupt_chunk_is_recomputed(ci_table_path, ci_spec, tmp_path, monkeypat
 
 
 def test_cache_of_another_spec_is_refused(ci_spec, tmp_path, monkeypatch):
-    path = tmp_path / ci_spec.filename
-    other = dataclasses.replace(ci_spec, mach_nodes=ci_spec.mach_nodes + 1)
+    path = tmp_path / "table.h5"
+    other = dataclasses.replace(ci_spec, name="other", mach_nodes=ci_spec.mach_nodes + 1)
     interrupted_build(other, path, monkeypatch, after=2)
     with pytest.raises(ValueError) as info:
         generate(ci_spec, path, n_jobs=1, backend="sequential", progress=False)
     assert str(parts_of(path)) in str(info.value)
     assert not path.exists()
     assert len(cached_chunks(path)) == 2, "the other spec's chunks must be left alone"
+
+
+def test_ctrl_c_keeps_the_chunks_and_says_so(ci_table_path, ci_spec, tmp_path, monkeypatch):
+    path = tmp_path / ci_spec.filename
+    info = interrupted_build(ci_spec, path, monkeypatch, after=6, error=KeyboardInterrupt)
+    stop = info.value
+    total = len(ci_spec.chunks())
+    assert isinstance(stop, gen.BuildInterrupted)
+    assert (stop.kept, stop.total, stop.parts) == (6, total, parts_of(path))
+    assert str(stop) == (
+        f"6 of {total} chunks kept in {parts_of(path)}/; call generate with the same spec "
+        "and path to resume"
+    )
+    computed = count_computed(monkeypatch)
+    generate(ci_spec, path, n_jobs=1, backend="sequential", progress=False)
+    assert len(computed) == total - 6
+    assert_same_file(path, ci_table_path)
+
+
+def test_ctrl_c_in_the_error_check_keeps_every_chunk(ci_table_path, ci_spec, tmp_path, monkeypatch):
+    """Ctrl-C after the last chunk (in the check against the direct kernel) leaves no
+    file and no temporary; the rerun computes nothing and writes the same file."""
+    path = tmp_path / ci_spec.filename
+
+    def interrupt(*args):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(gen, "kbar", interrupt)
+    with pytest.raises(gen.BuildInterrupted) as info:
+        generate(ci_spec, path, n_jobs=1, backend="sequential", progress=False)
+    total = len(ci_spec.chunks())
+    assert (info.value.kept, info.value.total) == (total, total)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [parts_of(path).name]
+    assert len(cached_chunks(path)) == total
+    monkeypatch.setattr(gen, "kbar", kbar)
+    computed = count_computed(monkeypatch)
+    generate(ci_spec, path, n_jobs=1, backend="sequential", progress=False)
+    assert computed == []
+    assert_same_file(path, ci_table_path)
+
+
+def test_failed_write_leaves_no_temporary(ci_spec, tmp_path, monkeypatch):
+    path = tmp_path / ci_spec.filename
+
+    def half_written(tmp, contents):
+        Path(tmp).write_bytes(b"half a table")
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(gen.schema, "write", half_written)
+    with pytest.raises(gen.BuildInterrupted):
+        generate(ci_spec, path, n_jobs=1, backend="sequential", progress=False)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [parts_of(path).name]
 
 
 # --------------------------------------------------------------------------
@@ -335,3 +395,98 @@ def test_ci_spec_table_opens(ci_table_path, ci_spec):
     table = load_table(ci_table_path)
     assert TableSpec.from_json(table.attrs["spec"]) == ci_spec
     assert table.version == ci_spec.version
+
+
+# --------------------------------------------------------------------------
+# 5. Progress
+# --------------------------------------------------------------------------
+
+TINY = TableSpec(
+    name="tiny", version="0.0.0", x_min=0.2, x_max=2.0, x_nodes=8, n_max=1, kappa_max=0.5,
+    kappa_nodes=6, mach_max=0.3, mach_nodes=6, check_points=300,
+)  # fmt: skip
+
+
+def test_progress_on_stderr_only_when_asked(tmp_path, capsys):
+    """Both phases show progress: the chunks, then the points of the error check
+    (which runs after the chunk bar has reached 100 %)."""
+    chunks, points = len(TINY.chunks()), 2 * TINY.check_points  # with the bridge's points
+    generate(TINY, tmp_path / "tiny.h5", n_jobs=1, backend="sequential")
+    captured = capsys.readouterr()
+    assert captured.out == ""
+    lines = captured.err.splitlines()  # tqdm redraws with \r: each redraw is a line
+    assert any("tiny.h5: 100%" in line and f"{chunks}/{chunks}" in line for line in lines)
+    check = [line for line in lines if line.startswith("error check:")]
+    assert any(f"{points}/{points}" in line for line in check)
+    generate(TINY, tmp_path / "again.h5", n_jobs=1, backend="sequential", progress=False)
+    assert capsys.readouterr() == ("", "")
+
+
+def test_error_check_in_blocks_equals_one_call(ci_table, ci_spec):
+    """The check counts its points in blocks; the stored figures are those of one call
+    of the direct kernel over all the points."""
+    points = gen.random_points(ci_spec, ci_spec.check_points, 0)
+    bridge = gen.random_bridge_points(ci_spec, ci_spec.check_points, 0)
+    metric = gen.error_metric(ci_table.kbar(*points), kbar(*points))
+    metric_bridge = gen.error_metric(ci_table.kbar(*bridge), kbar(*bridge))
+    measured = gen.measure_error(ci_table, ci_spec)
+    assert measured["max"] == float(f"{metric.max():.3g}")
+    assert measured["p99"] == float(f"{np.quantile(metric, 0.99):.3g}")
+    assert measured["bridge_max"] == float(f"{metric_bridge.max():.3g}")
+    assert json.loads(ci_table.attrs["interpolation_error"]) == measured
+
+
+# --------------------------------------------------------------------------
+# 6. The names of custom tables
+# --------------------------------------------------------------------------
+
+SHIPPED = [TableSpec.default(), TableSpec.ci(), AirfoilTableSpec.default(), AirfoilTableSpec.ci()]
+
+
+def build(spec, path: Path) -> Path:
+    if isinstance(spec, AirfoilTableSpec):
+        return generate_airfoil(spec, path, n_jobs=1, progress=False)
+    return generate(spec, path, n_jobs=1, progress=False)
+
+
+@pytest.mark.parametrize("shipped", SHIPPED, ids=lambda spec: spec.filename)
+def test_other_contents_under_a_shipped_name_refused(shipped, tmp_path):
+    other = dataclasses.replace(shipped, mach_nodes=shipped.mach_nodes + 1)
+    with pytest.raises(ValueError) as info:
+        build(other, tmp_path / "table.h5")
+    message = str(info.value)
+    assert f"name {shipped.name!r} version {shipped.version!r}" in message
+    assert shipped.filename in message and "differs in mach_nodes" in message
+    assert "give it its own name" in message
+    assert list(tmp_path.iterdir()) == []  # refused before any work
+
+
+def test_shipped_name_taken_by_the_other_kind_refused(tmp_path):
+    shipped = AirfoilTableSpec.default()
+    other = dataclasses.replace(TINY, name=shipped.name, version=shipped.version)
+    with pytest.raises(ValueError) as info:
+        generate(other, tmp_path / "table.h5", progress=False)
+    assert "is of another kind (TableSpec, that table AirfoilTableSpec)" in str(info.value)
+    assert "give it its own name" in str(info.value)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("shipped", SHIPPED, ids=lambda spec: spec.filename)
+def test_shipped_file_name_refused_for_another_spec(shipped, tmp_path):
+    spec = AirfoilTableSpec(name="mine", mach_nodes=40) if "2d" in shipped.name else TINY
+    with pytest.raises(ValueError) as info:
+        build(spec, tmp_path / shipped.filename)
+    message = str(info.value)
+    assert message.startswith(
+        f"{tmp_path / shipped.filename}: the file name of the shipped table "
+        f"{shipped.name} {shipped.version}, and this spec ({spec.filename}) is not that table's"
+    )
+    assert str(tmp_path / spec.filename) in message  # the name to use instead
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("shipped", SHIPPED, ids=lambda spec: spec.filename)
+def test_a_shipped_spec_may_write_its_own_table(shipped, tmp_path):
+    """What `make tables` does (checked without building the big tables)."""
+    assert gen.refuse_shipped_name(shipped, tmp_path / shipped.filename) is None
+    assert gen.refuse_shipped_name(shipped, tmp_path / "elsewhere.h5") is None

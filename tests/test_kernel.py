@@ -31,6 +31,8 @@ import numpy as np
 import pytest
 from scipy import integrate
 
+from houbolt_tables import load_table
+from houbolt_tables.steady import steady_kbar
 from tablegen import kernel as tk
 
 
@@ -587,6 +589,7 @@ def test_scalar_in_scalar_out():
 # --------------------------------------------------------------------------
 
 GOOD = {"x": 1.0, "n": 1, "kappa": 0.5, "mach": 0.5}
+GOOD_CENTRE = {"x": 1.0, "n": 0, "kappa": 0.5, "mach": 0.5}  # X = 0 is refused on n = 0 only
 GOOD_POINT = {"x": 1.0, "y": 0.5, "kappa": 0.5, "mach": 0.5}
 
 
@@ -597,8 +600,9 @@ GOOD_POINT = {"x": 1.0, "y": 0.5, "kappa": 0.5, "mach": 0.5}
         (tk.kbar, GOOD, "mach", 1.5),
         (tk.kbar, GOOD, "mach", -0.1),
         (tk.kbar, GOOD, "kappa", -0.5),
-        (tk.kbar, GOOD, "x", 0.0),
-        (tk.kbar, GOOD, "x", np.array([1.0, 0.0])),
+        (tk.kbar, GOOD_CENTRE, "x", 0.0),
+        (tk.kbar, GOOD_CENTRE, "x", np.array([1.0, 0.0])),
+        (tk.kbar_row, GOOD_CENTRE, "x", 0.0),
         (tk.kbar, GOOD, "n", 2.5),
         (tk.kbar, GOOD, "x", math.nan),
         (tk.kbar, GOOD, "n", math.nan),
@@ -703,3 +707,57 @@ def test_steady_kernel_through_x_zero_off_the_load_strip():
     np.testing.assert_allclose(at_zero, (1 / (n - 0.5) - 1 / (n + 0.5)) / (4 * np.pi), rtol=1e-15)
     for side in (-1e-9, 1e-9):
         np.testing.assert_allclose(tk.kbar_steady(side, n, 0.7), at_zero, rtol=1e-7)
+
+
+# --------------------------------------------------------------------------
+# 11. X = 0 off the load strip
+# --------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("n", [1, 2, 5])
+@pytest.mark.parametrize(("kappa", "mach"), [(0.5, 0.5), (1.0, 0.0), (2.0, 0.9)])
+def test_kbar_at_x_zero_off_the_load_strip(n, kappa, mach):
+    """For n != 0 the strip average is smooth through X = 0 (downwash points abreast of
+    a load on another strip): the direct kernel evaluates it there."""
+    at_zero = complex(tk.kbar(0.0, n, kappa, mach))
+    # Independent: the reference's point kernel (Landahl's form) at X = 0, averaged
+    # across the strip by Gauss-Legendre (the integrand is smooth for n != 0).
+    nodes, weights = np.polynomial.legendre.leggauss(40)
+    expected = 0.5 * np.sum(weights * ref.point_kernel(0.0, n + 0.5 * nodes, kappa, mach))
+    assert abs(at_zero - expected) <= 1e-12 * abs(expected), (at_zero, expected)
+    # Continuous: both one-sided values at |X| = 1e-6 (the upstream and downstream
+    # forms of eq 62) are within h |dF/dX| (|dF/dX| < 10 |F| here) of F(0), and their
+    # mean within h^2 |F''| of it.
+    sides = tk.kbar(np.array([-1e-6, 1e-6]), n, kappa, mach)
+    assert np.all(np.abs(sides - at_zero) <= 1e-5 * abs(at_zero)), (sides, at_zero)
+    assert abs(sides.mean() - at_zero) <= 1e-9 * abs(at_zero)
+    # One row with X = 0 among other offsets gives the same value.
+    row = tk.kbar_row(np.array([-0.3, 0.0, 0.7]), n, kappa, mach)
+    assert row[1] == pytest.approx(at_zero, rel=1e-13)
+
+
+def test_kbar_at_x_zero_on_the_load_strip_raises():
+    """X = 0 with n = 0 is the load itself: refused in an array that also holds
+    X = 0 with n = 1, which alone is fine."""
+    with pytest.raises(ValueError, match=r"\bx\b.*nonzero"):
+        tk.kbar([0.0, 0.0], [1, 0], 0.5, 0.5)
+    with pytest.raises(ValueError, match=r"\bx\b.*nonzero"):
+        tk.kbar_row([0.0, 1.0], 0, 0.5, 0.5)
+    assert np.all(np.isfinite(tk.kbar([0.0, 1.0], [1, 0], 0.5, 0.5)))
+
+
+@pytest.mark.parametrize("mach", [0.0, 0.5, 0.9])
+def test_kbar_at_x_zero_steady_is_the_closed_form(mach):
+    n = np.array([1, 2, 5, -3])
+    got = tk.kbar(0.0, n, 0.0, mach)
+    expected = steady_kbar(0.0, n, mach)  # (1/4pi)(1/(|n| - 1/2) - 1/(|n| + 1/2))
+    _check_close("kbar_x0_steady", got, expected, 1e-12, 0.0, {"n": n})
+
+
+def test_kbar_at_x_zero_matches_the_shipped_table():
+    """The README's row (X from -3 to 3 through 0, n = 1) from the direct kernel and from
+    the shipped table's bridge agree to the table's accuracy."""
+    x = np.array([-3.0, -1.0, -0.2, 0.0, 0.2, 1.0, 3.0])
+    direct = tk.kbar(x, 1, 0.5, 0.5)
+    looked_up = load_table().kbar(x, n=1, kappa=0.5, mach=0.5)
+    assert np.all(np.abs(looked_up - direct) <= 1e-5 * (np.abs(direct) + 0.01))

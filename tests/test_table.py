@@ -107,6 +107,9 @@ def synthetic_contents(seed: int = 3) -> schema.TableContents:
         u=np.linspace(-1.0, 2.0, 6),
         tau=np.linspace(0.0, 3.0, 5),
         sigma=np.linspace(0.0, 0.8, 4),
+        x_abs=np.exp(np.linspace(-1.0, 2.0, 6)),
+        kappa=np.linspace(0.0, 1.2, 5),
+        mach=np.tanh(np.linspace(0.0, 0.8, 4)),
         values=values,
         tau_wake=np.linspace(0.0, 3.0, 9),
         wake=rng.standard_normal((3, 9)),
@@ -119,7 +122,7 @@ def test_write_read_round_trip_is_exact(tmp_path):
     path = tmp_path / "synthetic.h5"
     schema.write(path, original)
     back = schema.read(path)
-    for name in ("n", "u", "tau", "sigma", "values", "tau_wake", "wake"):
+    for name in ("n", "u", "tau", "sigma", "x_abs", "kappa", "mach", "values", "tau_wake", "wake"):
         a, b = getattr(original, name), getattr(back, name)
         assert b.dtype == a.dtype, name
         assert b.shape == a.shape, name
@@ -129,15 +132,8 @@ def test_write_read_round_trip_is_exact(tmp_path):
     assert back.attrs["format"] == schema.FORMAT_NAME
     assert back.attrs["format_version"] == schema.FORMAT_VERSION
     assert set(json.loads(back.attrs["data_sha256"])) == set(schema.CHECKED)
-    # The arrays derived on writing: the physical node values, which the schema's
-    # coordinates map back onto the stored axes.
     with h5py.File(path, "r") as f:
         assert np.array_equal(f["side"][()], [-1, 1])
-        np.testing.assert_allclose(np.log(f["x_abs"][()]), original.u, rtol=1e-15, atol=1e-15)
-        sigma = schema.mach_coordinate(f["mach"][()])
-        tau = schema.kappa_coordinate(f["kappa"][()], 0.02, 0.75)
-    np.testing.assert_allclose(sigma, original.sigma, rtol=1e-13, atol=1e-15)
-    np.testing.assert_allclose(tau, original.tau, rtol=1e-13, atol=1e-15)
 
 
 def test_rewriting_a_read_table_changes_nothing(ci_table_path, tmp_path):
@@ -862,14 +858,17 @@ def test_xarray_h5netcdf(ci_table_path, ci_spec):
 # --------------------------------------------------------------------------
 
 
-def test_runtime_imports_neither_tablegen_nor_scipy(ci_table_path, repo_env):
+def test_runtime_imports_neither_tablegen_nor_quadrature(ci_table_path, repo_env):
+    """Lookups need no generator and no quadrature (scipy.integrate, mpmath); scipy's
+    linear algebra and special functions are the runtime's (and numba loads scipy)."""
     code = (
         "import sys\n"
         "import houbolt_tables\n"
         "table = houbolt_tables.load_table(sys.argv[1])\n"
         "value = table.kbar([-1.5, 2.0], [0, -2], 0.3, 0.4)\n"
         "assert value.shape == (2,) and all(v == v for v in value)\n"
-        "bad = sorted(m for m in sys.modules if m.startswith(('tablegen', 'scipy')))\n"
+        "bad = sorted(m for m in sys.modules"
+        " if m.startswith(('tablegen', 'scipy.integrate', 'mpmath')))\n"
         "assert not bad, bad\n"
         "print('ok')\n"
     )

@@ -5,6 +5,11 @@ build, a few minutes on 2 cores). Results go to ``bench/results.json``. Each
 figure comes with a baseline measured in the same run, so the ratios mean the
 same on any machine:
 
+* opening: ``load_table()`` and a scalar ``kbar`` call in fresh processes, the
+  first load of the file (checked whole) and a later one (its verdict cached):
+  time (target <= 0.3 s; baseline: hashing the file) and memory (target <= 1.5
+  times the file), the first call (numba loading its compiled lookup), a scalar
+  call (target <= 50 microseconds), and the memory of all strips read;
 * lookups: 1,000,000 random points with ``KernelTable.kbar`` (target <= 0.5 s),
   each with its own (x, n, kappa, M), and with one (kappa, M) shared by all
   (as in a matrix); baseline: the direct kernel's time per random point;
@@ -63,6 +68,82 @@ def _lookups(table, spec: TableSpec) -> dict:
         "random_speedup_over_direct": per_point * 1e6 / random,
         "shared_speedup_over_direct": per_point * 1e6 / shared,
     }
+
+
+_OPENING = """
+import json, os, resource, sys, time
+def rss():
+    # Peak resident memory so far (Linux: VmHWM; elsewhere ru_maxrss).
+    try:
+        status = open("/proc/self/status").read().split("VmHWM:")[1]
+        return int(status.split()[0]) * 1024
+    except (OSError, IndexError):
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024
+import numpy as np
+import houbolt_tables
+from houbolt_tables import load_table
+from houbolt_tables.integrity import file_sha256
+path = sys.argv[1]
+before = rss()
+start = time.perf_counter()
+table = load_table(path)
+load = time.perf_counter() - start
+after_load = rss()
+start = time.perf_counter()
+table.kbar(0.5, 1, 0.3, 0.5)
+first = time.perf_counter() - start
+after_first = rss()
+calls = []
+for _ in range(2000):
+    start = time.perf_counter()
+    table.kbar(0.5, 1, 0.3, 0.5)
+    calls.append(time.perf_counter() - start)
+n_max = int(table.domain["n"][1])
+table.kbar(np.linspace(-10, 10, 999) + 1e-3, np.arange(999) % (n_max + 1), 0.3, 0.5)
+start = time.perf_counter()
+file_sha256(path)
+sha = time.perf_counter() - start
+print(json.dumps({
+    "load_seconds": load,
+    "load_peak_bytes": after_load - before,
+    "first_call_seconds": first,
+    "first_call_peak_bytes": after_first - after_load,
+    "scalar_call_seconds": float(np.median(calls)),
+    "all_strips_read_peak_bytes": rss() - after_first,
+    "file_sha256_seconds": sha,
+}))
+"""
+
+
+def _opening(path: Path) -> dict:
+    """``load_table`` and a first and repeated scalar call, each in a fresh process: with
+    no verdict cached (the first load of a file version checks it whole), then with one."""
+    import subprocess
+    import sys
+
+    out: dict = {"file_bytes": path.stat().st_size}
+    with tempfile.TemporaryDirectory() as cache:
+        env = {**os.environ, "HOUBOLT_TABLES_CACHE": cache}
+        for run in ("first_load", "later_load"):
+            done = subprocess.run(
+                [sys.executable, "-c", _OPENING, str(path)],
+                env=env,
+                capture_output=True,
+                text=True,
+                check=True,
+            )
+            out[run] = json.loads(done.stdout)
+    later = out["later_load"]
+    out["load_over_sha256"] = later["load_seconds"] / later["file_sha256_seconds"]
+    out["load_over_file_bytes"] = (
+        max(out["first_load"]["load_peak_bytes"], later["load_peak_bytes"]) / out["file_bytes"]
+    )
+    out["targets"] = {
+        "load_seconds": 0.3,
+        "load_over_file_bytes": 1.5,
+        "scalar_call_seconds": 50e-6,
+    }
+    return out
 
 
 def _direct(spec: TableSpec) -> dict:
@@ -183,6 +264,7 @@ def main() -> None:
         except TableNotFoundError:
             table, which = load_table(path_ci), "ci"
         spec = TableSpec.from_json(table.attrs["spec"])
+        results["opening"] = _opening(table.source)
         results["lookup"] = {"table": which, **_lookups(table, spec)}
         results["direct_kernel"] = _direct(spec)
         if which == "default":

@@ -2,19 +2,18 @@
 
 from __future__ import annotations
 
-import hashlib
 import json
 from importlib import resources
 from pathlib import Path
+from typing import NoReturn
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from houbolt_tables import _validate, interp, schema, transform
+from houbolt_tables import _validate, integrity, interp, schema, transform
 from houbolt_tables.schema import TableFormatError
 
 DEFAULT_TABLE = "houbolt-kbar-1.2.0.h5"
-MANIFEST = "MANIFEST.json"
 
 __all__ = ["DEFAULT_TABLE", "KernelTable", "TableFormatError", "TableNotFoundError", "load_table"]
 
@@ -49,41 +48,24 @@ def default_table_path() -> Path:
     )
 
 
-def file_sha256(path: Path) -> str:
-    """SHA-256 of a file's bytes."""
-    digest = hashlib.sha256()
-    with open(path, "rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            digest.update(block)
-    return digest.hexdigest()
-
-
-def _check_manifest(path: Path) -> None:
-    """Compare a file with its manifest entry, where the folder has a manifest."""
-    manifest = path.parent / MANIFEST
-    if not manifest.is_file():
-        return
-    entry = json.loads(manifest.read_text()).get("files", {}).get(path.name)
-    if entry is None:
-        return
-    if path.stat().st_size != entry["size"] or file_sha256(path) != entry["sha256"]:
-        raise TableFormatError(
-            f"{path}: does not match its entry in {manifest} (size or sha256 differ): "
-            "the file is damaged or was replaced; rebuild it with `make tables`"
-        )
-
-
 def load_table(path: str | Path | None = None, *, verify: bool = True) -> KernelTable:
     """Open a kernel table.
+
+    The tabulated values are read from the file as lookups need them (the strip
+    offsets 0 .. the largest one asked for), so opening is quick and a table costs
+    the memory of the strips it is used for.
 
     Parameters
     ----------
     path : str or Path, optional
         A table file; by default the shipped default table.
     verify : bool
-        Check the file's SHA-256 against the manifest beside it (if it has an
-        entry there). The checksums of the data arrays stored in the file are
-        checked always.
+        Compare the file with its entry in the manifest beside it (size and
+        SHA-256), if it has one. Independently of ``verify``, every array is
+        checked against the checksum the file stores for it: the small ones at
+        every load, the large ones on the first load of each file version
+        (:mod:`houbolt_tables.integrity` keeps the verdict), and HDF5 checks
+        every chunk as it is read.
 
     Returns
     -------
@@ -96,24 +78,22 @@ def load_table(path: str | Path | None = None, *, verify: bool = True) -> Kernel
     TableFormatError
         If it is damaged, foreign, or of another format major version.
     """
-    path = checked_path(default_table_path() if path is None else Path(path), verify)
-    return KernelTable(schema.read(path), source=path)
+    path = checked_path(default_table_path() if path is None else Path(path))
+    contents = schema.read(path, data=False)
+    integrity.check(path, schema.check_data, verify=verify)
+    return KernelTable(contents, source=path)
 
 
-def checked_path(path: Path, verify: bool) -> Path:
-    """``path``, which must exist; with ``verify``, checked against its manifest entry.
+def checked_path(path: Path) -> Path:
+    """``path``, which must be a file.
 
     Raises
     ------
     TableNotFoundError
         If there is no file at ``path``.
-    TableFormatError
-        If the file differs from its manifest entry.
     """
     if not path.is_file():
         raise TableNotFoundError(f"{path}: no such table file")
-    if verify:
-        _check_manifest(path)
     return path
 
 
@@ -123,7 +103,9 @@ class KernelTable:
     Parameters
     ----------
     contents : schema.TableContents
-        The table's arrays and attributes (from :func:`load_table`).
+        The table's arrays and attributes (from :func:`load_table`). Contents
+        read without their values (``schema.read(path, data=False)``) get them
+        from ``source`` as lookups need them.
     source : Path, optional
         The file it came from, for messages.
     """
@@ -132,6 +114,17 @@ class KernelTable:
         self._c = contents
         self.source = source
         self._table2d = None
+        if contents.values is None and source is None:
+            raise ValueError("contents without values need the source file to read them from")
+        # Unread strips cost no memory: the operating system maps pages of an empty
+        # array only when they are first written.
+        self._values = (
+            np.empty(contents.shape, dtype=np.complex64)
+            if contents.values is None
+            else contents.values
+        )
+        self._strips_read = len(contents.n) if contents.values is not None else 0
+        self._bridge = contents.bridge
         scheme = json.loads(contents.attrs["interpolation"])
         if scheme.get("scheme") != "lagrange-uniform":
             raise TableFormatError(f"{source}: unknown interpolation scheme {scheme!r}")
@@ -147,7 +140,52 @@ class KernelTable:
             self._axes["x_bridge"] = (float(xb[0]), float(xb[1] - xb[0]), len(xb))
         w = contents.tau_wake
         self._wake_axis = (float(w[0]), float(w[1] - w[0]), len(w))
-        self._domain = json.loads(contents.attrs["domain"])
+        domain = json.loads(contents.attrs["domain"])
+        self._domain = {k: (float(lo), float(hi)) for k, (lo, hi) in domain.items()}
+        (x_lo, x_hi), n_hi, kappa_hi, mach_hi = (
+            self._domain[a] for a in ("x", "n", "kappa", "mach")
+        )
+        self._bounds = np.array(
+            [
+                x_lo - _slack(*self._domain["x"]),
+                x_hi + _slack(*self._domain["x"]),
+                n_hi[1],
+                kappa_hi[1] + _slack(*kappa_hi),
+                mach_hi[1] + _slack(*mach_hi),
+                x_lo if "x_bridge" in self._domain else 0.0,
+            ]
+        )
+        # What the compiled lookup needs of the table besides its arrays.
+        self._compiled_axes = np.array(
+            [self._axes[a] for a in ("u", "tau", "sigma")]
+            + [self._wake_axis, self._axes.get("x_bridge", (0.0, 1.0, 0))],
+            dtype=float,
+        )
+        self._compiled_orders = np.array(
+            [self._order[a] for a in ("u", "tau", "sigma")] + [self._order.get("x_bridge", 0)],
+            dtype=np.int64,
+        )
+        self._compiled_params = np.array(
+            [
+                contents.kappa0,
+                contents.kappa1,
+                self._bounds[5],
+                self._handover,
+                transform.HANDOVER_POWER,
+            ],
+            dtype=float,
+        )
+
+    def __repr__(self) -> str:
+        d = self._domain
+        bridge = " (below, for n != 0: the bridge from 0)" if "x_bridge" in d else ""
+        return (
+            f"KernelTable(version {self.version} from {self.source}: "
+            f"|x| in [{d['x'][0]:g}, {d['x'][1]:g}]{bridge}, |n| <= {d['n'][1]:g}, "
+            f"kappa in [{d['kappa'][0]:g}, {d['kappa'][1]:g}], "
+            f"M in [{d['mach'][0]:g}, {d['mach'][1]:g}]; "
+            f"strips read {self._strips_read} of {len(self._c.n)})"
+        )
 
     @property
     def table2d(self):
@@ -185,18 +223,43 @@ class KernelTable:
     def domain(self) -> dict[str, tuple[float, float]]:
         """Bounds of each argument of :meth:`kbar`: |x|, |n|, kappa, mach, and, for a
         table with a bridge, ``x_bridge``: the |x| it covers for n != 0 (from 0)."""
-        return {k: (float(lo), float(hi)) for k, (lo, hi) in self._domain.items()}
+        return dict(self._domain)
 
-    def _check_domain(self, name: str, values: NDArray, lo: float, hi: float) -> None:
-        # Node values computed through the axis maps (exp(u), tanh(sigma), ...)
-        # miss the bounds by a few ulps; the pad nodes beyond the edges cover that.
-        slack = 1e-12 * max(abs(lo), abs(hi), 1.0)
-        if values.size and (values.min() < lo - slack or values.max() > hi + slack):
-            raise ValueError(
-                f"{name} outside the table's domain [{lo:g}, {hi:g}] "
-                f"(got range [{values.min():g}, {values.max():g}]); "
-                "the table never extrapolates: use a larger table or the direct kernel"
-            )
+    def _strips(self, top: int) -> NDArray[np.complex64]:
+        """The values, with the strip offsets 0 .. ``top`` - 1 read from the file."""
+        if top > self._strips_read:
+            first = self._strips_read
+            schema.read_values(self.source, self._values[:, first:top], first)
+            self._strips_read = top
+        return self._values
+
+    def _bridge_values(self) -> NDArray[np.complex64]:
+        """The bridge, read from the file on first use."""
+        if self._bridge is None:
+            self._bridge = schema.read_bridge(self.source, self._c.bridge_shape)
+        return self._bridge
+
+    def _refuse(self, x: NDArray, n: NDArray, kappa: NDArray, mach: NDArray) -> NoReturn:
+        """Raise the ValueError that says why points failed :func:`_lookup.scan`."""
+        _validate.real_array("x", x)
+        kappa, mach = _validate.frequencies(kappa), _validate.machs(mach)
+        x = _validate.offsets(x, n)
+        dom = self.domain
+        near = (np.abs(x) < dom["x"][0]) & (n > 0) if "x_bridge" in dom else np.zeros(x.shape, bool)
+        for name, values, (lo, hi) in (
+            ("|x|", np.abs(x[~near]), dom["x"]),
+            ("|n|", n, dom["n"]),
+            ("kappa", kappa, dom["kappa"]),
+            ("mach", mach, dom["mach"]),
+        ):
+            slack = _slack(lo, hi)
+            if values.size and (values.min() < lo - slack or values.max() > hi + slack):
+                raise ValueError(
+                    f"{name} outside the table's domain [{lo:g}, {hi:g}] "
+                    f"(got range [{values.min():g}, {values.max():g}]); "
+                    "the table never extrapolates: use a larger table or the direct kernel"
+                )
+        raise ValueError("points outside the table's domain")  # the scan and the checks differ
 
     def kbar(
         self, x: ArrayLike, n: ArrayLike, kappa: ArrayLike, mach: ArrayLike
@@ -213,42 +276,72 @@ class KernelTable:
             For invalid arguments, or arguments outside :attr:`domain`
             (|x|, |n|, kappa, mach), which are never extrapolated.
         """
-        n = np.abs(_validate.strips(n))
-        x = _validate.real_array("x", x)
-        kappa, mach = _validate.frequencies(kappa), _validate.machs(mach)
+        from houbolt_tables import _lookup  # numba: loaded (and compiled) on first use
+
+        x, n, kappa, mach = (
+            _validate.real_array("x", x, finite=False),
+            np.abs(_validate.strips(n)),
+            _validate.real_array("kappa", kappa, finite=False),
+            _validate.real_array("mach", mach, finite=False),
+        )
         x, n, kappa, mach = np.broadcast_arrays(x, n, kappa, mach)
         shape = x.shape
-        x, n, kappa, mach = (a.ravel() for a in (x, n, kappa, mach))
-        x = _validate.offsets(x, n)
-        dom = self.domain
-        near = (np.abs(x) < dom["x"][0]) & (n > 0) if "x_bridge" in dom else np.zeros(x.shape, bool)
-        self._check_domain("|x|", np.abs(x[~near]), *dom["x"])
-        self._check_domain("|n|", n, *dom["n"])
-        self._check_domain("kappa", kappa, *dom["kappa"])
-        self._check_domain("mach", mach, *dom["mach"])
-
+        x, n, kappa, mach = (np.ascontiguousarray(a).ravel() for a in (x, n, kappa, mach))
+        valid, top, near_any = _lookup.scan(x, n, kappa, mach, self._bounds)
+        if not valid:
+            self._refuse(x, n, kappa, mach)
+        # Only the strips and the bridge these points need are read from the file.
+        values = self._strips(top + 1)
+        bridge = self._bridge_values() if near_any else None
         shared = bool(kappa.size) and np.all(kappa == kappa[0]) and np.all(mach == mach[0])
-        # One (kappa, M) for all points, as in a matrix: interpolate the table to
-        # that (kappa, M) once, then along X per point.
-        c = self._c
-        plane = None
-        if shared:
-            tau = schema.kappa_coordinate(kappa[:1], c.kappa0, c.kappa1)
-            plane = (tau, *self._plane(tau, schema.mach_coordinate(mach[:1])))
+        if not shared or len(x) <= _PLANE_ABOVE:
+            return self._compiled(x, n, kappa, mach, values, bridge).reshape(shape)
+        # Many points at one (kappa, M), as in a matrix: interpolate the table to that
+        # (kappa, M) once, then along X per point.
+        near = (np.abs(x) < self._compiled_params[2]) & (n > 0)
+        tau = schema.kappa_coordinate(kappa[:1], self._c.kappa0, self._c.kappa1)
+        plane = (tau, *self._plane(values[:, : top + 1], bridge, tau, mach[:1]))
         out = np.empty(x.shape, dtype=complex)
         # In blocks, so that the stencils' temporaries stay small for any number of points.
         for i in range(0, len(x), _POINTS_PER_BLOCK):
             part = slice(i, i + _POINTS_PER_BLOCK)
-            out[part] = self._lookup(x[part], n[part], kappa[part], mach[part], near[part], plane)
+            out[part] = self._lookup(
+                x[part], n[part], kappa[part], mach[part], near[part], values, bridge, plane
+            )
         return out.reshape(shape)
 
-    def _lookup(self, x, n, kappa, mach, near, plane) -> NDArray[np.complex128]:
-        """Checked points, looked up: on the log|X| axis or, where ``near``, in the
-        bridge; ``plane`` = (tau, table, bridge) at a (kappa, M) shared by all."""
+    def _compiled(self, x, n, kappa, mach, values, bridge) -> NDArray[np.complex128]:
+        """Checked points looked up by the compiled loop (:mod:`houbolt_tables._lookup`)."""
+        from houbolt_tables import _lookup
+
+        axes = self._compiled_axes
+        out = np.empty(x.shape, dtype=complex)
+        if len(x) > _SORT_ABOVE:
+            # In table order, the stencils of neighbouring points share cache lines.
+            tau = schema.kappa_coordinate(kappa, self._c.kappa0, self._c.kappa1)
+            key = ((x > 0) * len(self._c.n) + n) * len(self._c.tau) + (tau - axes[1, 0]) / axes[
+                1, 1
+            ]
+            order = np.argsort(key)
+            points = (x[order], n[order], kappa[order], mach[order])
+        else:
+            order, points = None, (x, n, kappa, mach)
+        wake = self._c.wake
+        bridge = np.zeros((1, 1, 1, 1), np.complex64) if bridge is None else bridge
+        result = out if order is None else np.empty_like(out)
+        orders, params = self._compiled_orders, self._compiled_params
+        _lookup.lookup(*points, values, bridge, wake, axes, orders, params, result)
+        if order is not None:
+            out[order] = result
+        return out
+
+    def _lookup(self, x, n, kappa, mach, near, values, bridge, plane) -> NDArray[np.complex128]:
+        """Checked points, looked up in ``values`` on the log|X| axis or, where
+        ``near``, in the ``bridge``; with ``plane`` = (tau, values, bridge) at a
+        (kappa, M) shared by all points, in those instead."""
         c = self._c
         if plane is None:
             tau = schema.kappa_coordinate(kappa, c.kappa0, c.kappa1)
-            values, bridge = c.values, c.bridge
             kappa_stencils = [
                 interp.stencil(tau, *self._axes["tau"], self._order["tau"]),
                 interp.stencil(
@@ -265,7 +358,7 @@ class KernelTable:
         if np.any(far):
             xf, nf = x[far], n[far]
             u_stencil = interp.stencil(np.log(np.abs(xf)), *self._axes["u"], self._order["u"])
-            lead = (xf > 0).astype(np.intp) * len(c.n) + nf
+            lead = (xf > 0).astype(np.intp) * values.shape[1] + nf
             t = interp.tensor(values, lead, [*_take(kappa_stencils, far), u_stencil])
             wake = self._wake(tau if plane is not None else tau[far], nf)
             kf, mf = (kappa, mach) if plane is not None else (kappa[far], mach[far])
@@ -285,22 +378,37 @@ class KernelTable:
             stencil = (np.repeat(stencil[0], len(n)), np.repeat(stencil[1], len(n), axis=0))
         return interp.tensor(self._c.wake, n, [stencil]).real
 
-    def _plane(self, tau: NDArray, sigma: NDArray) -> tuple[NDArray, NDArray | None]:
-        """The table and its bridge interpolated to one (kappa, M):
-        shapes (side, n, u) and (n_bridge, x_bridge)."""
+    def _plane(
+        self, values: NDArray, bridge: NDArray | None, tau: NDArray, mach: NDArray
+    ) -> tuple[NDArray, NDArray | None]:
+        """``values`` (side, n, tau, sigma, u) and ``bridge`` interpolated to one
+        (kappa, M): shapes (side, n, u) and (n_bridge, x_bridge)."""
         (j, wt), (k, ws) = (
             interp.stencil(tau, *self._axes["tau"], self._order["tau"]),
-            interp.stencil(sigma, *self._axes["sigma"], self._order["sigma"]),
+            interp.stencil(
+                schema.mach_coordinate(mach), *self._axes["sigma"], self._order["sigma"]
+            ),
         )
         rows, cols = slice(j[0], j[0] + len(wt[0])), slice(k[0], k[0] + len(ws[0]))
-        plane = np.einsum("snabu,a,b->snu", self._c.values[:, :, rows, cols], wt[0], ws[0])
-        if not self._c.has_bridge:
+        plane = np.einsum("snabu,a,b->snu", values[:, :, rows, cols], wt[0], ws[0])
+        if bridge is None:
             return plane, None
-        bridge = np.einsum("nabx,a,b->nx", self._c.bridge[:, rows, cols], wt[0], ws[0])
-        return plane, bridge
+        return plane, np.einsum("nabx,a,b->nx", bridge[:, rows, cols], wt[0], ws[0])
 
 
 _POINTS_PER_BLOCK = 1 << 14
+#: Points in table order above this many (below, sorting costs more than it saves).
+_SORT_ABOVE = 1 << 12
+#: Points at one (kappa, M) above this many interpolate the table's (kappa, M) plane
+#: first (a few hundred microseconds, then a one-axis stencil per point).
+_PLANE_ABOVE = 1 << 11
+
+
+def _slack(lo: float, hi: float) -> float:
+    """How far beyond a bound a lookup may go: node values computed through the axis maps
+    (exp(u), tanh(sigma), ...) miss the bounds by a few ulps, which the pad nodes
+    beyond the edges cover."""
+    return 1e-12 * max(abs(lo), abs(hi), 1.0)
 
 
 def _take(stencils: list[tuple[NDArray, NDArray]], mask: NDArray) -> list[tuple[NDArray, NDArray]]:

@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from houbolt_tables import _validate, interp, schema2d, transform2d
+from houbolt_tables import _validate, integrity, interp, schema2d, transform2d
 from houbolt_tables.kernel2d import singular_part
 from houbolt_tables.schema import TableFormatError
 from houbolt_tables.table import TableNotFoundError, _shipped_directories, checked_path
@@ -48,7 +48,9 @@ def load_airfoil_table(
     path : str or Path, optional
         A table file; by default the shipped one.
     verify : bool
-        Check the file's SHA-256 against the manifest beside it (if listed).
+        Compare the file with its entry in the manifest beside it (size and
+        SHA-256), if it has one; every array is checked against its stored
+        checksum in any case.
 
     Raises
     ------
@@ -57,8 +59,10 @@ def load_airfoil_table(
     TableFormatError
         If it is damaged, foreign, or of another format major version.
     """
-    path = checked_path(default_airfoil_table_path() if path is None else Path(path), verify)
-    return AirfoilKernelTable(schema2d.read(path), source=path)
+    path = checked_path(default_airfoil_table_path() if path is None else Path(path))
+    contents = schema2d.read(path)  # every array, each checked against its checksum
+    integrity.check(path, None, verify=verify)
+    return AirfoilKernelTable(contents, source=path)
 
 
 class AirfoilKernelTable:
@@ -85,6 +89,13 @@ class AirfoilKernelTable:
         }
         self._q_min = float(contents.attrs["q_min"])
         self._domain = json.loads(contents.attrs["domain"])
+
+    def __repr__(self) -> str:
+        d = self._domain
+        return (
+            f"AirfoilKernelTable(version {self.version} from {self.source}: "
+            f"kappa |x| <= {d['q'][1]:g}, M in [{d['mach'][0]:g}, {d['mach'][1]:g}])"
+        )
 
     @property
     def version(self) -> str:

@@ -8,12 +8,22 @@ from pathlib import Path
 import pytest
 
 from houbolt_tables import KernelTable, load_table
+from houbolt_tables.integrity import CACHE_ENV
 
 REPO = Path(__file__).resolve().parent.parent
 
 
+@pytest.fixture(scope="session", autouse=True)
+def verdict_cache(tmp_path_factory) -> Path:
+    """Table verdicts (:mod:`houbolt_tables.integrity`) of this session, kept apart
+    from the user's cache; child processes inherit the setting."""
+    folder = tmp_path_factory.mktemp("verdicts")
+    os.environ[CACHE_ENV] = str(folder)
+    return folder
+
+
 @pytest.fixture(scope="session")
-def repo_env() -> dict[str, str]:
+def repo_env(verdict_cache) -> dict[str, str]:
     """Environment for child processes (subprocesses, Dask workers) that import this
     checkout's packages, installed or not."""
     paths = [str(REPO), *filter(None, os.environ.get("PYTHONPATH", "").split(os.pathsep))]

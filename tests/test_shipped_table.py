@@ -14,7 +14,8 @@ import numpy as np
 import pytest
 
 from houbolt_tables import load_table
-from houbolt_tables.table import DEFAULT_TABLE, MANIFEST, default_table_path, file_sha256
+from houbolt_tables.integrity import MANIFEST, file_sha256
+from houbolt_tables.table import DEFAULT_TABLE, default_table_path
 from tablegen import TableSpec
 from tablegen.kernel import kbar, kbar_row
 

@@ -1,0 +1,240 @@
+"""The table lookup of points with their own (x, n, kappa, M), compiled (numba).
+
+In numpy, a lookup of scattered points is bound by the interpreter and by
+memory traffic: stencil weights, a gather of 6^3 values per point and the
+tensor sum each pass over arrays of all points, and a single point pays for
+hundreds of small array operations. Here each point is one pass of a loop:
+its stencils, its 216 table values and its decoding, in registers. The
+arithmetic is that of :mod:`houbolt_tables.interp`,
+:mod:`houbolt_tables.transform` and :mod:`houbolt_tables.steady`, which remain
+the reference (the tests hold the two to 1e-13); the point loop runs on all
+cores (``prange``).
+
+Compiled on first use and cached on disk by numba (in ``__pycache__`` beside
+this file, or numba's user cache folder where that cannot be written).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_FOUR_PI = 4.0 * math.pi
+_MAX_ORDER = 8
+
+
+@numba.njit(cache=True, inline="always")
+def _stencil(coord, start, step, size, order, weights):
+    """First node of ``coord``'s centred stencil; its Lagrange weights into ``weights``
+    (as :func:`houbolt_tables.interp.stencil`)."""
+    q = (coord - start) / step
+    first = min(max(math.floor(q) - (order // 2 - 1), 0), size - order)
+    t = q - first
+    # w_j = prod_{m < j} (t - m) prod_{m > j} (t - m) / prod_{m != j} (j - m), the
+    # running products of interp.stencil.
+    left = 1.0
+    for j in range(order):
+        weights[j] = left
+        left *= t - j
+    right = 1.0
+    for j in range(order - 1, -1, -1):
+        denominator = 1.0
+        for m in range(order):
+            if m != j:
+                denominator *= j - m
+        weights[j] = weights[j] * right / denominator
+        right *= t - j
+    return first
+
+
+@numba.njit(cache=True, inline="always")
+def _antiderivative(x, y, beta2):
+    """As :func:`houbolt_tables.steady._antiderivative`."""
+    r = math.sqrt(x * x + beta2 * y * y)
+    ax = abs(x)
+    if x < 0:
+        return beta2 * y / (ax * (r + ax)) / _FOUR_PI
+    return -(x + r) / (x * y) / _FOUR_PI
+
+
+@numba.njit(cache=True, inline="always")
+def _strip_average(x, n, beta2):
+    """As :func:`houbolt_tables.steady.strip_average` (steady kernel, closed form)."""
+    if n == 0:
+        return 2.0 * _antiderivative(x, 0.5, beta2)
+    a, b = n - 0.5, n + 0.5
+    sa = math.sqrt(x * x / (a * a) + beta2)
+    sb = math.sqrt(x * x / (b * b) + beta2)
+    ax = abs(x)
+    if x < 0:
+        bracket = (beta2 / (sa + ax / a) + beta2 / (sb + ax / b)) / (sa + sb)
+    else:
+        bracket = 1.0 + x * (1.0 / a + 1.0 / b) / (sa + sb)
+    return (1.0 / a - 1.0 / b) * bracket / _FOUR_PI
+
+
+@numba.njit(cache=True, inline="always")
+def _steady_wake(n):
+    """As :func:`houbolt_tables.steady.steady_wake`."""
+    if n == 0:
+        return -2.0 / math.pi
+    return (1.0 / (n - 0.5) - 1.0 / (n + 0.5)) / (2.0 * math.pi)
+
+
+@numba.njit(cache=True, inline="always")
+def _phase(x, n, kappa, mach, beta2):
+    """As :func:`houbolt_tables.transform.acoustic_phase`."""
+    return kappa * mach * (mach * x - math.sqrt(x * x + beta2 * n * n)) / beta2
+
+
+@numba.njit(cache=True, inline="always")
+def _wake_weight(x, n, handover, power):
+    """As :func:`houbolt_tables.transform.wake_weight`."""
+    if x <= 0:
+        return 0.0
+    if n == 0:
+        return 1.0
+    ratio = min(handover * n / x, 1e30) ** power
+    return 1.0 / (1.0 + ratio)
+
+
+@numba.njit(cache=True)
+def _points(first, last, x, n, kappa, mach, values, bridge, wake, axes, orders, params, out):
+    """Points ``first .. last - 1`` of :func:`lookup`."""
+    kappa0, kappa1, x_near, handover, power = params[0], params[1], params[2], params[3], params[4]
+    o_u, o_t, o_s, o_x = orders[0], orders[1], orders[2], orders[3]
+    wt = np.empty(_MAX_ORDER)
+    ws = np.empty(_MAX_ORDER)
+    wx = np.empty(_MAX_ORDER)
+    for p in range(first, last):
+        xp, ni, kp, mp = x[p], n[p], kappa[p], mach[p]
+        beta2 = 1.0 - mp * mp
+        tau = math.asinh(kp / kappa0) + kp / kappa1
+        jt = _stencil(tau, axes[1, 0], axes[1, 1], int(axes[1, 2]), o_t, wt)
+        js = _stencil(math.atanh(mp), axes[2, 0], axes[2, 1], int(axes[2, 2]), o_s, ws)
+        near = abs(xp) < x_near and ni > 0
+        if near:
+            jx = _stencil(xp, axes[4, 0], axes[4, 1], int(axes[4, 2]), o_x, wx)
+            block = bridge[ni - 1]
+            o_last = o_x
+        else:
+            jx = _stencil(math.log(abs(xp)), axes[0, 0], axes[0, 1], int(axes[0, 2]), o_u, wx)
+            block = values[1 if xp > 0 else 0, ni]
+            o_last = o_u
+        # Contracted as interp.tensor does: the last axis (contiguous) first; real and
+        # imaginary parts apart (the weights are real).
+        t_re, t_im = 0.0, 0.0
+        for a in range(o_t):
+            a_re, a_im = 0.0, 0.0
+            for b in range(o_s):
+                b_re, b_im = 0.0, 0.0
+                for c in range(o_last):
+                    v = block[jt + a, js + b, jx + c]
+                    b_re += v.real * wx[c]
+                    b_im += v.imag * wx[c]
+                a_re += b_re * ws[b]
+                a_im += b_im * ws[b]
+            t_re += a_re * wt[a]
+            t_im += a_im * wt[a]
+        t = complex(t_re, t_im)
+        steady = _strip_average(xp, ni, beta2)
+        phase = _phase(xp, ni, kp, mp, beta2)
+        unrotate = complex(math.cos(phase), math.sin(phase))
+        if near:
+            out[p] = t * steady * unrotate
+            continue
+        jw = _stencil(tau, axes[3, 0], axes[3, 1], int(axes[3, 2]), o_t, wt)
+        c_n = 0.0
+        for a in range(o_t):
+            c_n += wake[ni, jw + a] * wt[a]
+        w = _wake_weight(xp, ni, handover, power)
+        if xp < 0:
+            scale = steady
+        else:
+            scale = (1.0 - w) * steady + w * (_steady_wake(ni) - steady)
+        wake_term = w * complex(math.cos(kp * xp), -math.sin(kp * xp)) * c_n
+        out[p] = t * scale * unrotate + wake_term
+
+
+#: Points per task of the parallel loop: large enough that starting a task costs
+#: nothing next to its lookups.
+_TASK = 2048
+
+
+@numba.njit(cache=True, parallel=True)
+def _parallel(x, n, kappa, mach, values, bridge, wake, axes, orders, params, out):
+    tasks = (len(x) + _TASK - 1) // _TASK
+    for task in numba.prange(tasks):
+        first = task * _TASK
+        _points(
+            first, min(first + _TASK, len(x)), x, n, kappa, mach, values, bridge, wake,
+            axes, orders, params, out,
+        )  # fmt: skip
+
+
+def lookup(x, n, kappa, mach, values, bridge, wake, axes, orders, params, out) -> None:
+    """The kernel F at checked points by table lookup (the table's general path).
+
+    Parameters
+    ----------
+    x, kappa, mach : 1-D float64
+        Points; x nonzero where n = 0, all within the table's domain.
+    n : 1-D int64
+        Strip offsets, >= 0.
+    values : complex64 (side, n, tau, sigma, u)
+        ``T`` (at least the strips asked for read).
+    bridge : complex64 (n_bridge, tau, sigma, x_bridge)
+        ``T_bridge`` (any shape if no point has ``|x| < x_near``).
+    wake : float64 (n, tau_wake)
+        The wake constant.
+    axes : float64 (5, 3)
+        (start, step, size) of u, tau, sigma, tau_wake, x_bridge.
+    orders : int64 (4,)
+        Stencil nodes of u, tau, sigma, x_bridge (tau_wake uses tau's).
+    params : float64 (5,)
+        kappa0, kappa1 (the kappa coordinate); x_near (below it, points with
+        n != 0 are in the bridge; 0: no bridge); handover and power (the wake
+        hand-over of the table's transform).
+    out : 1-D complex128
+        The result.
+    """
+    run = _parallel if len(x) > _TASK else _points_all
+    run(x, n, kappa, mach, values, bridge, wake, axes, orders, params, out)
+
+
+@numba.njit(cache=True)
+def _points_all(x, n, kappa, mach, values, bridge, wake, axes, orders, params, out):
+    _points(0, len(x), x, n, kappa, mach, values, bridge, wake, axes, orders, params, out)
+
+
+@numba.njit(cache=True)
+def scan(x, n, kappa, mach, bounds):
+    """Whether every point is valid and inside the table, the largest n off the bridge
+    (-1 if none) and whether any point is in the bridge.
+
+    ``bounds`` (float64 (6,)): the smallest and largest |x| off the bridge, the
+    largest n, kappa and M, each already widened by the lookup's slack, and
+    ``x_near`` of :func:`lookup` (0: no bridge). A point fails if any value is
+    not finite, kappa < 0, M < 0 or M >= 1, x = 0 on the load strip (n = 0), or it
+    is outside the bounds.
+    """
+    x_lo, x_hi, n_hi, kappa_hi, mach_hi, x_near = (
+        bounds[0], bounds[1], bounds[2], bounds[3], bounds[4], bounds[5],
+    )  # fmt: skip
+    top, near_any = -1, False
+    for p in range(len(x)):
+        xp, ni, kp, mp = x[p], n[p], kappa[p], mach[p]
+        ax = abs(xp)
+        if not (math.isfinite(xp) and math.isfinite(kp) and math.isfinite(mp)):
+            return False, top, near_any
+        if kp < 0.0 or kp > kappa_hi or mp < 0.0 or mp >= 1.0 or mp > mach_hi or ni > n_hi:
+            return False, top, near_any
+        if ni > 0 and ax < x_near:
+            near_any = True
+            continue
+        if ax < x_lo or ax > x_hi:
+            return False, top, near_any
+        top = max(top, ni)
+    return True, top, near_any

@@ -1,0 +1,90 @@
+"""The compiled lookup (``houbolt_tables._lookup``) against the numpy reference path
+(``houbolt_tables.interp`` and ``transform``), and the choice between the paths."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from houbolt_tables import load_table
+
+
+def random_points(spec, count: int, seed: int, *, bridge: bool = False):
+    rng = np.random.default_rng(seed)
+    if bridge:
+        x = rng.uniform(-spec.x_min, spec.x_min, count)
+        n = rng.integers(1, spec.n_max + 1, count)
+    else:
+        x = np.exp(rng.uniform(np.log(spec.x_min), np.log(spec.x_max), count))
+        x *= rng.choice([-1.0, 1.0], count)
+        n = rng.integers(0, spec.n_max + 1, count)
+    kappa = spec.kappa_max * rng.uniform(0, 1, count) ** 2
+    mach = rng.uniform(0, spec.mach_max, count)
+    return x, n.astype(np.int64), kappa, mach
+
+
+def numpy_reference(table, x, n, kappa, mach):
+    """The numpy path of the table, point by point (no shared plane)."""
+    values, bridge = table._strips(int(n.max()) + 1), table._bridge_values()
+    near = (np.abs(x) < table.domain["x"][0]) & (n > 0)
+    return table._lookup(x, n, kappa, mach, near, values, bridge, None)
+
+
+@pytest.fixture(scope="module")
+def shipped():
+    return load_table()
+
+
+@pytest.mark.parametrize("bridge", [False, True], ids=["log-x axis", "bridge"])
+@pytest.mark.parametrize("which", ["ci", "shipped"])
+def test_compiled_equals_numpy_reference(which, bridge, ci_table, ci_spec, shipped):
+    from tablegen import TableSpec
+
+    table, spec = (ci_table, ci_spec) if which == "ci" else (shipped, TableSpec.default())
+    points = random_points(spec, 3000, seed=7, bridge=bridge)
+    compiled = table.kbar(*points)
+    reference = numpy_reference(table, *points)
+    error = np.abs(compiled - reference) / np.abs(reference)
+    assert error.max() < 1e-12, error.max()
+
+
+def test_one_point_and_many_agree(ci_table, ci_spec):
+    """Sorted in table order above a few thousand points, one at a time below: the same
+    arithmetic per point, so the same bits."""
+    points = random_points(ci_spec, 6000, seed=11)
+    together = ci_table.kbar(*points)
+    alone = np.array([ci_table.kbar(*(p[i] for p in points)) for i in range(0, 6000, 97)])
+    assert np.array_equal(together[::97], alone)
+
+
+def test_shared_frequency_plane_path_agrees(ci_table, ci_spec):
+    """Many points at one (kappa, M) take the plane path (numpy), few the compiled one."""
+    x, n, _, _ = random_points(ci_spec, 5000, seed=3)
+    many = ci_table.kbar(x, n, 0.45, 0.35)
+    few = np.concatenate([ci_table.kbar(x[i : i + 1000], n[i : i + 1000], 0.45, 0.35)
+                          for i in range(0, 5000, 1000)])  # fmt: skip
+    assert np.max(np.abs(many - few) / np.abs(few)) < 1e-12
+
+
+@pytest.mark.parametrize(
+    ("arg", "value", "words"),
+    [
+        ("x", np.nan, "x must be finite"),
+        ("kappa", np.inf, "kappa must be finite"),
+        ("kappa", -0.1, "kappa must be >= 0"),
+        ("mach", 1.0, "mach must satisfy 0 <= mach < 1"),
+        ("mach", 0.95, "mach outside the table's domain"),
+        ("n", 400, "|n| outside the table's domain"),
+    ],
+)
+def test_compiled_gate_refuses_with_the_checks_message(shipped, arg, value, words):
+    args = {"x": np.array([0.5, 1.0]), "n": 1, "kappa": 0.3, "mach": 0.5}
+    args[arg] = value
+    with pytest.raises(ValueError, match=words.replace("|", r"\|")):
+        shipped.kbar(**args)
+
+
+def test_x_zero_on_the_load_strip_is_refused(shipped):
+    with pytest.raises(ValueError, match="x must be nonzero"):
+        shipped.kbar(np.array([0.5, 0.0]), np.array([1, 0]), 0.3, 0.5)
+    assert np.isfinite(shipped.kbar(0.0, 1, 0.3, 0.5))

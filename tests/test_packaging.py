@@ -1,65 +1,126 @@
-"""The wheel carries the shipped tables, and an installed wheel finds its default table."""
+"""The wheel and sdist carry exactly the shipped tables, never build leftovers, and an
+installed wheel finds its default table from anywhere."""
 
 from __future__ import annotations
 
 import json
+import shutil
 import subprocess
 import sys
+import tarfile
+import venv
 import zipfile
 from pathlib import Path
 
 import pytest
 
-from houbolt_tables.table import DEFAULT_TABLE, MANIFEST
+from houbolt_tables.integrity import MANIFEST
+from houbolt_tables.table import DEFAULT_TABLE
 from houbolt_tables.table2d import DEFAULT_TABLE_2D
 
 ROOT = Path(__file__).resolve().parent.parent
+#: What a wheel build reads: the packages, the tables and the build configuration.
+SOURCES = ("pyproject.toml", "hatch_build.py", "README.md", "houbolt_tables", "tablegen", "tables")
+MAX_WHEEL_BYTES = 70_000_000
 
 
 @pytest.fixture(scope="module")
-def wheel(tmp_path_factory) -> Path:
-    out = tmp_path_factory.mktemp("wheel")
+def after_rebuild(tmp_path_factory) -> Path:
+    """A copy of the project as ``make tables`` and an interrupted build leave it: with a
+    rebuilt table in ``tables/.build/`` and a chunk cache ``tables/*.parts/``."""
+    root = tmp_path_factory.mktemp("project")
+    for name in SOURCES:
+        source = ROOT / name
+        if source.is_dir():
+            shutil.copytree(source, root / name, ignore=shutil.ignore_patterns("__pycache__"))
+        else:
+            shutil.copy(source, root / name)
+    leftovers = root / "tables" / ".build"
+    leftovers.mkdir(exist_ok=True)
+    shutil.copy(root / "tables" / DEFAULT_TABLE, leftovers / DEFAULT_TABLE)
+    parts = root / "tables" / "big.h5.parts"
+    parts.mkdir(exist_ok=True)
+    (parts / "chunk-n0000-k0002.npy").write_bytes(b"\0" * 1000)
+    (root / "tables" / "big.h5.tmp").write_bytes(b"\0" * 1000)
+    return root
+
+
+def build(project: Path, target: str, out: Path) -> Path:
     subprocess.run(
-        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet", "-w", str(out), str(ROOT)],
+        [sys.executable, "-m", "hatchling", "build", "-t", target, "-d", str(out)],
+        cwd=project,
         check=True,
+        capture_output=True,
     )
-    (path,) = out.glob("houbolt_tables-*.whl")
+    (path,) = out.iterdir()
     return path
 
 
-def test_wheel_holds_the_tables_and_both_packages(wheel):
-    names = zipfile.ZipFile(wheel).namelist()
-    assert f"houbolt_tables/_tables/{DEFAULT_TABLE}" in names
-    assert f"houbolt_tables/_tables/{MANIFEST}" in names
-    assert "houbolt_tables/table.py" in names
-    assert "tablegen/kernel.py" in names
-    manifest = json.loads(zipfile.ZipFile(wheel).read(f"houbolt_tables/_tables/{MANIFEST}"))
-    for table in (DEFAULT_TABLE, DEFAULT_TABLE_2D):
-        info = zipfile.ZipFile(wheel).getinfo(f"houbolt_tables/_tables/{table}")
-        assert info.file_size == manifest["files"][table]["size"]
-    assert set(manifest["files"]) == {DEFAULT_TABLE, DEFAULT_TABLE_2D}
+@pytest.fixture(scope="module")
+def wheel(after_rebuild, tmp_path_factory) -> Path:
+    return build(after_rebuild, "wheel", tmp_path_factory.mktemp("wheel"))
 
 
-def test_installed_wheel_finds_its_default_table(wheel, tmp_path):
-    """Unpacked into a bare folder (what an install does), far from the checkout."""
-    site = tmp_path / "site"
-    zipfile.ZipFile(wheel).extractall(site)
-    code = (
-        "import houbolt_tables, json\n"
-        "from houbolt_tables.table import default_table_path\n"
-        "t = houbolt_tables.load_table()\n"
-        "t2 = str(t.table2d.source)\n"
-        "print(json.dumps([str(default_table_path()), houbolt_tables.__file__, t.version, t2]))\n"
+def shipped_names() -> set[str]:
+    return set(json.loads((ROOT / "tables" / MANIFEST).read_text())["files"])
+
+
+def test_wheel_holds_exactly_the_manifests_tables(wheel):
+    archive = zipfile.ZipFile(wheel)
+    tables = {Path(n).name for n in archive.namelist() if n.startswith("houbolt_tables/_tables/")}
+    assert tables == shipped_names() | {MANIFEST, "README.md"}
+    assert shipped_names() == {DEFAULT_TABLE, DEFAULT_TABLE_2D}
+    names = archive.namelist()
+    assert not [n for n in names if ".build" in n or ".parts" in n or n.endswith(".tmp")]
+    assert "houbolt_tables/table.py" in names and "tablegen/kernel.py" in names
+    manifest = json.loads(archive.read(f"houbolt_tables/_tables/{MANIFEST}"))
+    for table, entry in manifest["files"].items():
+        assert archive.getinfo(f"houbolt_tables/_tables/{table}").file_size == entry["size"]
+    assert wheel.stat().st_size <= MAX_WHEEL_BYTES
+
+
+def test_sdist_has_no_build_leftovers(after_rebuild, tmp_path):
+    sdist = build(after_rebuild, "sdist", tmp_path)
+    with tarfile.open(sdist) as archive:
+        names = archive.getnames()
+    tables = {Path(n).name for n in names if "/tables/" in n}
+    assert tables == shipped_names() | {MANIFEST, "README.md"}
+    assert any(n.endswith("/hatch_build.py") for n in names)
+
+
+def test_installed_wheel_loads_its_table_from_another_folder(wheel, tmp_path):
+    """A fresh virtual environment, the wheel installed with its dependencies, and
+    ``load_table()`` called from a folder far from the checkout."""
+    env_dir = tmp_path / "venv"
+    venv.create(env_dir, with_pip=True)
+    python = env_dir / "bin" / "python"
+    subprocess.run(
+        [python, "-m", "pip", "install", "--quiet", "--disable-pip-version-check", wheel],
+        check=True,
+        capture_output=True,
+        timeout=600,
     )
+    code = (
+        "import json, houbolt_tables\n"
+        "t = houbolt_tables.load_table()\n"
+        "x = t.kbar(0.5, 1, 0.3, 0.5)\n"
+        "print(json.dumps([str(t.source), str(t.table2d.source), houbolt_tables.__file__,"
+        " t.version, float(x.real), float(x.imag)]))\n"
+    )
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
     result = subprocess.run(
-        [sys.executable, "-c", code],
+        [python, "-c", code],
         capture_output=True,
         text=True,
-        cwd=tmp_path,
-        env={"PYTHONPATH": str(site), "PATH": "/usr/bin:/bin"},
-        check=True,
+        cwd=elsewhere,
+        env={"PATH": "/usr/bin:/bin", "HOUBOLT_TABLES_CACHE": str(tmp_path / "cache")},
     )
-    table_path, module, version, table2d = json.loads(result.stdout)
-    assert table_path.startswith(str(site)) and module.startswith(str(site))
-    assert table2d.startswith(str(site))
-    assert version == "1.2.0"
+    assert result.returncode == 0, result.stderr
+    table, table2d, module, version, real, imag = json.loads(result.stdout)
+    site = str(env_dir)
+    assert table.startswith(site) and table2d.startswith(site) and module.startswith(site)
+    assert Path(table).name == DEFAULT_TABLE and version == "1.2.0"
+    from houbolt_tables import load_table
+
+    assert complex(real, imag) == load_table().kbar(0.5, 1, 0.3, 0.5)

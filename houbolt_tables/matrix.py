@@ -30,7 +30,7 @@ from houbolt_tables.geometry import BoxGrid
 from houbolt_tables.guidance import recommend_grid
 from houbolt_tables.kernel2d import singular_part
 from houbolt_tables.steady import steady_kbar
-from houbolt_tables.table import KernelTable
+from houbolt_tables.table import KernelTable, domain_slack
 
 __all__ = ["normalwash_matrix"]
 
@@ -140,15 +140,9 @@ def _plan(grid: BoxGrid, image: bool) -> tuple[NDArray, NDArray, NDArray]:
     return xs, ns, index.reshape(grid.size, grid.size)
 
 
-def _slack(lo: float, hi: float) -> float:
-    # The table's own tolerance (KernelTable._check_domain): a value these checks pass
-    # is one the lookup accepts, so its less helpful message is never reached.
-    return 1e-12 * max(abs(lo), abs(hi), 1.0)
-
-
 def _check_mach(machs: NDArray, bounds: tuple[float, float], which: str) -> None:
     lo, hi = bounds
-    slack = _slack(lo, hi)
+    slack = domain_slack(lo, hi)
     if machs.max() > hi + slack:
         bad, where = machs.max(), f"above {which}'s {hi:g}: use M <= {hi:g}"
     elif machs.min() < lo - slack:
@@ -193,7 +187,7 @@ def _check_domain(
             "n_max)"
         )
     lo, hi = dom["x"]
-    slack = _slack(lo, hi)
+    slack = domain_slack(lo, hi)
     ax = np.abs(x)
     small = ax < lo - slack
     on_strip = n == 0
@@ -221,7 +215,7 @@ def _check_domain(
         )
     k_hi = dom["kappa"][1]
     kappa = 2.0 * ks.max() * lam / ref_chord
-    if kappa > k_hi + _slack(*dom["kappa"]):
+    if kappa > k_hi + domain_slack(*dom["kappa"]):
         raise ValueError(
             f"k = {ks.max():g} gives the strip reduced frequency 2 k lambda / ref_chord = "
             f"{kappa:.3g} (strip width lambda = {lam:.3g}, ref_chord = {ref_chord:g}), above "

@@ -147,11 +147,11 @@ class KernelTable:
         )
         self._bounds = np.array(
             [
-                x_lo - _slack(*self._domain["x"]),
-                x_hi + _slack(*self._domain["x"]),
+                x_lo - domain_slack(*self._domain["x"]),
+                x_hi + domain_slack(*self._domain["x"]),
                 n_hi[1],
-                kappa_hi[1] + _slack(*kappa_hi),
-                mach_hi[1] + _slack(*mach_hi),
+                kappa_hi[1] + domain_slack(*kappa_hi),
+                mach_hi[1] + domain_slack(*mach_hi),
                 x_lo if "x_bridge" in self._domain else 0.0,
             ]
         )
@@ -252,7 +252,7 @@ class KernelTable:
             ("kappa", kappa, dom["kappa"]),
             ("mach", mach, dom["mach"]),
         ):
-            slack = _slack(lo, hi)
+            slack = domain_slack(lo, hi)
             if values.size and (values.min() < lo - slack or values.max() > hi + slack):
                 raise ValueError(
                     f"{name} outside the table's domain [{lo:g}, {hi:g}] "
@@ -404,10 +404,10 @@ _SORT_ABOVE = 1 << 12
 _PLANE_ABOVE = 1 << 11
 
 
-def _slack(lo: float, hi: float) -> float:
-    """How far beyond a bound a lookup may go: node values computed through the axis maps
-    (exp(u), tanh(sigma), ...) miss the bounds by a few ulps, which the pad nodes
-    beyond the edges cover."""
+def domain_slack(lo: float, hi: float) -> float:
+    """How far beyond a bound of the domain ``[lo, hi]`` a lookup may go: values
+    computed through the axis maps (exp(u), tanh(sigma), ...) miss the bounds by a
+    few ulps, which the pad nodes beyond the edges cover."""
     return 1e-12 * max(abs(lo), abs(hi), 1.0)
 
 

@@ -7,12 +7,19 @@ promise is every value to its stored precision:
 
 * integer and string datasets, and the axis nodes (computed from the spec by
   correctly rounded operations, :mod:`tablegen.nodes`): equal;
-* float32 datasets: within one float32 ulp of the shipped value;
-* float64 datasets: within ``FLOAT64_ULPS`` ulp, or 1e-13 relative;
+* float32 datasets: within one float32 ulp of the shipped value, with a floor of
+  1e-13 of the dataset's largest magnitude (values near zero, whose computation
+  rounds at the scale of their neighbours);
+* float64 datasets: within ``FLOAT64_ULPS`` ulp, or 1e-13 relative, with a floor
+  of ``FLOOR64`` of the dataset's largest magnitude. The floor is the generator's
+  precision, not the storage's: the 2-D table holds ``T2`` in float64, and its
+  quadrature (accurate to about 1.3e-15 (|F2D| + kappa), ``tablegen.kernel2d``)
+  leaves up to a few 1e-12 in ``T2`` where the wake term is divided out at large
+  ``q``; one ulp of M moves those values by 7e-13 (measured), and another machine's
+  rounding does the same. 1e-11 of the scale is still 200 times below that table's
+  stated accuracy (2e-9).
 
-both float rules with an absolute floor of 1e-13 of the dataset's largest
-magnitude, for values near zero whose computation rounds at the scale of
-their neighbours. Attributes must be equal but for the checksums (which follow
+Attributes must be equal but for the checksums (which follow
 the bytes), the writing package's version (reported, not a value of the
 table) and the measured interpolation error, stored to three digits and
 allowed to move by one unit of its last digit.
@@ -35,7 +42,8 @@ __all__ = ["Comparison", "compare_tables"]
 
 FLOAT64_ULPS = 4
 FLOAT64_RELATIVE = 1e-13
-FLOOR = 1e-13
+FLOOR32 = 1e-13
+FLOOR64 = 1e-11
 #: Axis nodes and their physical values: computed exactly, so equal.
 EXACT = frozenset({"side", "n", "n_bridge", "u", "tau", "sigma", "tau_wake", "x_bridge", "s"})
 #: Attributes that follow the bytes or the writer, not the table's values.
@@ -58,6 +66,9 @@ class Comparison:
         how much); empty when the rebuild agrees.
     float32_ulps : float
         Largest difference of a float32 value, in float32 ulp of the shipped value.
+    float64_scaled : float
+        Largest difference of a float64 value, relative to the largest magnitude of
+        its dataset.
     differing : int
         Number of values that differ at all.
     notes : tuple of str
@@ -69,6 +80,7 @@ class Comparison:
     identical: bool
     problems: tuple[str, ...]
     float32_ulps: float
+    float64_scaled: float
     differing: int
     notes: tuple[str, ...]
 
@@ -83,10 +95,14 @@ class Comparison:
         if self.identical:
             return "identical bytes"
         if self.agrees:
-            ulps = f"{self.float32_ulps:g} float32 ulp" if self.float32_ulps else "0 ulp"
+            parts = []
+            if self.float32_ulps:
+                parts.append(f"{self.float32_ulps:g} float32 ulp")
+            if self.float64_scaled:
+                parts.append(f"float64 within {self.float64_scaled:.2g} of their scale")
             text = (
-                f"values agree to {ulps} ({self.differing:,} values differ in their last "
-                "bits); bytes differ by platform rounding"
+                f"values agree to {' and '.join(parts) or 'the bit'} ({self.differing:,} "
+                "values differ in their last bits); bytes differ by platform rounding"
             )
             return "; ".join([text, *self.notes])
         return "; ".join(self.problems)
@@ -106,10 +122,10 @@ def compare_tables(shipped: str | Path, rebuilt: str | Path) -> Comparison:
     """
     shipped, rebuilt = Path(shipped), Path(rebuilt)
     if file_sha256(shipped) == file_sha256(rebuilt):
-        return Comparison(shipped, rebuilt, True, (), 0.0, 0, ())
+        return Comparison(shipped, rebuilt, True, (), 0.0, 0.0, 0, ())
     problems: list[str] = []
     notes: list[str] = []
-    worst32, differing = 0.0, 0
+    worst32, worst64, differing = 0.0, 0.0, 0
     with h5py.File(shipped, "r") as a, h5py.File(rebuilt, "r") as b:
         problems += _compare_attrs(read_attrs(a), read_attrs(b), notes)
         if set(a) != set(b):
@@ -118,14 +134,18 @@ def compare_tables(shipped: str | Path, rebuilt: str | Path) -> Comparison:
             found = _compare_dataset(name, a[name], b[name])
             problems += found.problems
             worst32 = max(worst32, found.float32_ulps)
+            worst64 = max(worst64, found.float64_scaled)
             differing += found.differing
-    return Comparison(shipped, rebuilt, False, tuple(problems), worst32, differing, tuple(notes))
+    return Comparison(
+        shipped, rebuilt, False, tuple(problems), worst32, worst64, differing, tuple(notes)
+    )
 
 
 @dataclass(frozen=True)
 class _Found:
     problems: list[str]
     float32_ulps: float = 0.0
+    float64_scaled: float = 0.0
     differing: int = 0
 
 
@@ -148,19 +168,25 @@ def _compare_dataset(name: str, a: h5py.Dataset, b: h5py.Dataset) -> _Found:
             ],
             differing=count,
         )
-    ulp = np.spacing(np.abs(x).astype(x.dtype))
+    ulp = np.spacing(np.abs(x).astype(x.dtype)).astype(float)
     gap = np.abs(x.astype(float) - y.astype(float))
-    floor = FLOOR * float(np.max(np.abs(x)))
+    scale = float(np.max(np.abs(x)))
     if x.dtype == np.float32:
-        allowed = np.maximum(ulp.astype(float), floor)
-        rule = "1 float32 ulp"
+        allowed = np.maximum(ulp, FLOOR32 * scale)
+        rule = "1 float32 ulp"  # the floor matters only near zero
+        # In ulp of the value, or of the floor near zero: at most 1 where it agrees.
+        ulps, scaled = float(np.max(gap / allowed)), 0.0
     else:
-        allowed = np.maximum(np.maximum(FLOAT64_ULPS * ulp, FLOAT64_RELATIVE * np.abs(x)), floor)
-        rule = f"{FLOAT64_ULPS} float64 ulp or {FLOAT64_RELATIVE:g} relative"
-    ulps = float(np.max(gap / ulp)) if x.dtype == np.float32 else 0.0
+        relative = np.maximum(FLOAT64_ULPS * ulp, FLOAT64_RELATIVE * np.abs(x))
+        allowed = np.maximum(relative, FLOOR64 * scale)
+        rule = (
+            f"{FLOAT64_ULPS} float64 ulp, {FLOAT64_RELATIVE:g} relative or {FLOOR64:g} of "
+            "the largest value"
+        )
+        ulps, scaled = 0.0, float(np.max(gap)) / scale
     beyond = gap > allowed
     if not np.any(beyond):
-        return _Found([], ulps, count)
+        return _Found([], ulps, scaled, count)
     i = np.unravel_index(np.argmax(np.where(beyond, gap / allowed, 0.0)), x.shape)
     return _Found(
         [
@@ -170,6 +196,7 @@ def _compare_dataset(name: str, a: h5py.Dataset, b: h5py.Dataset) -> _Found:
             f"{gap[i] / ulp[i]:.3g} ulp)"
         ],
         ulps,
+        scaled,
         count,
     )
 

@@ -272,3 +272,24 @@ def test_shipped_axes_are_the_specs(ci_table_path):
                 stored, computed = f[name][()], getattr(spec, name)
                 ulps = np.abs(stored - computed) / np.spacing(np.abs(computed) + 1e-300)
                 assert ulps.max() <= 2, name
+
+
+@pytest.mark.parametrize(("relative", "agrees"), [(1e-12, True), (1e-9, False)])
+def test_2d_table_float64_values_within_the_generators_precision(
+    airfoil_ci_path, tmp_path, relative, agrees
+):
+    """The 2-D table's float64 T2 carries its quadrature's noise (a few 1e-12 of its
+    scale): agreement to 1e-11 of the scale passes, a 1e-9 difference fails."""
+    from houbolt_tables import schema2d
+
+    contents = schema2d.read(airfoil_ci_path)
+    values = contents.values.copy()
+    values[1, 10, 20] += relative * np.max(np.abs(values.real))
+    rebuilt = tmp_path / "rebuilt.h5"
+    schema2d.write(rebuilt, dataclasses.replace(contents, values=values))
+    result = compare_tables(airfoil_ci_path, rebuilt)
+    assert result.agrees is agrees, result.verdict
+    if agrees:
+        assert result.verdict.startswith("values agree to float64 within 1e-12 of their scale")
+    else:
+        assert "dataset 't_real' differs beyond its stored precision" in result.verdict

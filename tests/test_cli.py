@@ -166,10 +166,16 @@ def test_ctrl_c_keeps_the_chunks_and_the_rerun_resumes(tmp_path, repo_env):
     command = [*COMMAND, "generate", "--spec", str(spec_file), "--out", str(out), "--jobs", "2"]
     # A session of its own, to interrupt the whole process group as Ctrl-C in a
     # terminal does: the command and its workers.
-    proc = subprocess.Popen(
-        command, env=repo_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-        start_new_session=True,
-    )  # fmt: skip
+    # A test run started in the background by a non-interactive shell ignores SIGINT,
+    # and children inherit an ignored signal: give the command a live Ctrl-C.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        proc = subprocess.Popen(
+            command, env=repo_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+            start_new_session=True,
+        )  # fmt: skip
+    finally:
+        signal.signal(signal.SIGINT, previous)
     try:
         deadline = time.monotonic() + 120
         while not (parts.is_dir() and chunks_in(parts) >= 3):

@@ -41,10 +41,10 @@ from pathlib import Path
 import numpy as np
 
 from houbolt_tables import load_table
-from houbolt_tables.table import TableNotFoundError, default_table_path
+from houbolt_tables.lookup.shipped import DEFAULT_TABLE, TableNotFoundError, shipped_path
 from tablegen import TableSpec, generate
-from tablegen.generate import compute_chunk, random_points
 from tablegen.kernel import kbar
+from tablegen.strip.generate import compute_chunk, random_points
 
 
 def _timed(func, *args, **kwargs):
@@ -82,7 +82,7 @@ def rss():
 import numpy as np
 import houbolt_tables
 from houbolt_tables import load_table
-from houbolt_tables.integrity import file_sha256
+from houbolt_tables.lookup.integrity import file_sha256
 path = sys.argv[1]
 before = rss()
 start = time.perf_counter()
@@ -260,7 +260,7 @@ def main() -> None:
         if args.full:
             results["build_default"], _ = _build(TableSpec.default(), Path(tmp), -1)
         try:
-            table, which = load_table(default_table_path()), "default"
+            table, which = load_table(shipped_path(DEFAULT_TABLE)), "default"
         except TableNotFoundError:
             table, which = load_table(path_ci), "ci"
         spec = TableSpec.from_json(table.attrs["spec"])

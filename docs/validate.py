@@ -434,7 +434,7 @@ def small_kappa_check(
     per kappa, the worst over rows of (n, M) of max_X |F_table - F| / max_X |F - F_steady|
     (F_steady the closed form at kappa = 0), on 60 log-spaced |X| of each sign. The
     error metric of the map, with its floor of 0.01, cannot see errors of this size."""
-    from houbolt_tables.steady import steady_kbar
+    from houbolt_tables.kernels.steady import steady_kbar
     from tablegen.kernel import kbar_row
 
     side = np.geomspace(table.domain["x"][0], table.domain["x"][1], 60)
@@ -996,7 +996,7 @@ def lookup_timing(table: KernelTable, points: int = 1_000_000) -> dict:
     """Seconds for ``points`` random lookups, each with its own (x, n, kappa, M), and with
     one (kappa, M) shared by all (as bench/run.py)."""
     from tablegen import TableSpec
-    from tablegen.generate import random_points
+    from tablegen.strip.generate import random_points
 
     spec = TableSpec.from_json(table.attrs["spec"])
     x, n, kappa, mach = random_points(spec, points, seed=1)
@@ -1034,9 +1034,9 @@ def errata_numbers(table: KernelTable) -> dict:
     from scipy.special import sici
     from test_guidance import BOX, BOX_MISPRINTS, STRIP, STRIP_ROW_HIGH, K
 
-    from houbolt_tables.guidance import recommend_grid
-    from houbolt_tables.kernel2d import incompressible
-    from houbolt_tables.steady import steady_kbar
+    from houbolt_tables.aero.guidance import recommend_grid
+    from houbolt_tables.kernels.airfoil import incompressible
+    from houbolt_tables.kernels.steady import steady_kbar
     from tablegen.kernel import kbar, wake_constant
 
     out: dict = {}
@@ -1348,14 +1348,14 @@ ERRATA = (
     (
         "eq (68); the same misplaced radicals in (45), (69)",
         "-(1/(pi rho U lambda^2)) (1 + sqrt((x^2 + lambda^2/4)/x))",
-        "-(1/(pi rho U lambda^2)) (1 + sqrt(x^2 + lambda^2/4)/x) (`houbolt_tables.steady`)",
+        "-(1/(pi rho U lambda^2)) (1 + sqrt(x^2 + lambda^2/4)/x) (`houbolt_tables.kernels.steady`)",
         "printed: {eq68_printed} off at X = {eq68_x:g}, and not real for X < 0; corrected: "
         "equal to the package's closed form to {eq68_corrected}",
     ),
     (
         "eq (67)",
         "Ci(omega x/U) and Si(omega x/U), for both signs of x",
-        "E1 form, valid for both signs (`houbolt_tables.kernel2d.incompressible`)",
+        "E1 form, valid for both signs (`houbolt_tables.kernels.airfoil.incompressible`)",
         "at X = {eq67_x}, kappa = {eq67_kappa:g}: with Ci(t) for t < 0 read as Ci(\\|t\\|) "
         "(Si odd), eq 67 equals the E1 form to {eq67_even}; with Ci on its principal branch, "
         "Ci(\\|t\\|) + i pi, it is {eq67_principal} off (kernel-notes.md asks for the "
@@ -1566,7 +1566,7 @@ def write_report(out: Path, table: KernelTable, r: dict, total: float) -> Path:
         "date": datetime.date.today().isoformat(),
         "version": houbolt_tables.__version__,
         "table_version": table.version,
-        "table2d_version": table.table2d.version,
+        "table2d_version": table.airfoil.version,
         "python": platform.python_version(),
         "numpy": np.__version__,
         "matplotlib": matplotlib.__version__,
@@ -1599,7 +1599,7 @@ def write_report(out: Path, table: KernelTable, r: dict, total: float) -> Path:
         "k_max": dom["kappa"][1],
         "half_k_max": dom["kappa"][1] / 2,
         "m_max": dom["mach"][1],
-        "q_max": table.table2d.domain["q"][1],
+        "q_max": table.airfoil.domain["q"][1],
         "eps_min": 2 * dom["x"][0],
         "airfoil_boxes": ", ".join(str(b) for b in boxes),
         "slope_05": f"{conv[0.5]['slope']:.2f}",

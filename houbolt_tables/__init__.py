@@ -1,31 +1,37 @@
 """houbolt-tables: oscillatory subsonic lifting-surface aerodynamics from universal
 tables of Houbolt's strip-averaged modified kernel (AFFDL-TR-69-2).
 
-The runtime reads tables; it needs numpy and h5py only. The tables are made
-by the separate ``tablegen`` package.
+The runtime opens the tables (numpy, h5py; scipy for linear algebra and special
+functions, numba for the compiled lookup) and never needs quadrature: the tables
+are made by the separate ``tablegen`` package. Subpackages: ``kernels`` (closed
+forms), ``lookup`` (table files and lookup), ``surfaces`` (planforms, grids,
+symmetry), ``aero`` (matrices, loads, modes), ``interop`` (other tools).
 """
 
-__version__ = "0.1.0"  # the one place the version is set (pyproject reads it)
-
-from houbolt_tables.geometry import Airfoil, BoxGrid, Planform
-from houbolt_tables.guidance import recommend_grid
-from houbolt_tables.loads import (
+from houbolt_tables._version import __version__
+from houbolt_tables.aero.guidance import recommend_grid
+from houbolt_tables.aero.loads import (
     AeroMatrix,
     lift_coefficient,
     moment_coefficient,
     solve,
     span_loading,
 )
-from houbolt_tables.matrix import normalwash_matrix
-from houbolt_tables.modes import Modes, generalized_forces, rigid_modes
-from houbolt_tables.richardson import richardson
-from houbolt_tables.schema import TableFormatError
-from houbolt_tables.symmetry import Symmetry
-from houbolt_tables.table import KernelTable, TableNotFoundError, load_table
+from houbolt_tables.aero.modes import Modes, generalized_forces, rigid_modes
+from houbolt_tables.aero.normalwash import normalwash_matrix
+from houbolt_tables.aero.richardson import richardson
+from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
+from houbolt_tables.lookup.container import TableFormatError
+from houbolt_tables.lookup.shipped import TableNotFoundError, load_airfoil_table, load_table
+from houbolt_tables.lookup.strip.table import KernelTable
+from houbolt_tables.surfaces.grid import BoxGrid
+from houbolt_tables.surfaces.planform import Airfoil, Planform
+from houbolt_tables.surfaces.symmetry import Symmetry
 
 __all__ = [
     "AeroMatrix",
     "Airfoil",
+    "AirfoilKernelTable",
     "BoxGrid",
     "KernelTable",
     "Modes",
@@ -36,6 +42,7 @@ __all__ = [
     "__version__",
     "generalized_forces",
     "lift_coefficient",
+    "load_airfoil_table",
     "load_table",
     "moment_coefficient",
     "normalwash_matrix",

@@ -9,11 +9,14 @@ import logging
 import sys
 from pathlib import Path
 
-from houbolt_tables import load_table, schema2d
-from houbolt_tables.table import TableNotFoundError
-from houbolt_tables.table2d import AirfoilKernelTable, load_airfoil_table
-from tablegen import generate2d
-from tablegen.generate import (
+from houbolt_tables import AirfoilKernelTable, TableNotFoundError, load_airfoil_table, load_table
+from houbolt_tables.lookup.airfoil import layout as airfoil_layout
+from tablegen.airfoil import generate as generate2d
+from tablegen.airfoil.generate import generate_airfoil
+from tablegen.airfoil.kernel import kbar2d
+from tablegen.airfoil.spec import AirfoilTableSpec
+from tablegen.shipped import build_shipped
+from tablegen.strip.generate import (
     BuildInterrupted,
     error_metric,
     generate,
@@ -21,12 +24,8 @@ from tablegen.generate import (
     random_points,
     refuse_shipped_name,
 )
-from tablegen.generate2d import generate_airfoil
-from tablegen.kernel import kbar
-from tablegen.kernel2d import kbar2d
-from tablegen.shipped import build_shipped
-from tablegen.spec import TableSpec
-from tablegen.spec2d import AirfoilTableSpec
+from tablegen.strip.kernel import kbar
+from tablegen.strip.spec import TableSpec
 
 log = logging.getLogger("houbolt-tables")
 
@@ -185,7 +184,11 @@ def _format_tag(path: str) -> str | None:
 
 def _open(path: str | None):
     """The table at ``path`` (3-D or 2-D, by its format tag), or the shipped 3-D table."""
-    if path is not None and Path(path).is_file() and _format_tag(path) == schema2d.FORMAT_NAME:
+    if (
+        path is not None
+        and Path(path).is_file()
+        and _format_tag(path) == airfoil_layout.FORMAT_NAME
+    ):
         return load_airfoil_table(path)
     return load_table(path)
 

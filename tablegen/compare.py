@@ -13,7 +13,7 @@ promise is every value to its stored precision:
 * float64 datasets: within ``FLOAT64_ULPS`` ulp, or 1e-13 relative, with a floor
   of ``FLOOR64`` of the dataset's largest magnitude. The floor is the generator's
   precision, not the storage's: the 2-D table holds ``T2`` in float64, and its
-  quadrature (accurate to about 1.3e-15 (|F2D| + kappa), ``tablegen.kernel2d``)
+  quadrature (accurate to about 1.3e-15 (|F2D| + kappa), ``tablegen.airfoil.kernel``)
   leaves up to a few 1e-12 in ``T2`` where the wake term is divided out at large
   ``q``; one ulp of M moves those values by 7e-13 (measured), and another machine's
   rounding does the same. 1e-11 of the scale is still 200 times below that table's
@@ -35,8 +35,8 @@ from pathlib import Path
 import h5py
 import numpy as np
 
-from houbolt_tables.integrity import file_sha256
-from houbolt_tables.schema import ATTRS_DIGEST, read_attrs
+from houbolt_tables.lookup.container import ATTRS_DIGEST, read_attrs
+from houbolt_tables.lookup.integrity import file_sha256
 
 __all__ = ["Comparison", "compare_tables"]
 

@@ -76,7 +76,7 @@ def uniform(lo: float, hi: float, count: int, pad: int) -> NDArray[np.float64]:
 
 def kappa_coordinate(kappa: float, kappa0: float, kappa1: float) -> float:
     """``tau = asinh(kappa/kappa0) + kappa/kappa1`` of one value, each term correctly
-    rounded and then added (the order :func:`houbolt_tables.schema.kappa_coordinate`
+    rounded and then added (the order :func:`houbolt_tables.lookup.strip.layout.kappa_coordinate`
     uses)."""
     return float(asinh(kappa / kappa0)) + kappa / kappa1
 

@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from houbolt_tables.integrity import MANIFEST, file_sha256
+from houbolt_tables.lookup.integrity import MANIFEST, file_sha256
 from tablegen.compare import compare_tables
 
 log = logging.getLogger("houbolt-tables")

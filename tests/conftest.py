@@ -8,14 +8,14 @@ from pathlib import Path
 import pytest
 
 from houbolt_tables import KernelTable, load_table
-from houbolt_tables.integrity import CACHE_ENV
+from houbolt_tables.lookup.integrity import CACHE_ENV
 
 REPO = Path(__file__).resolve().parent.parent
 
 
 @pytest.fixture(scope="session", autouse=True)
 def verdict_cache(tmp_path_factory) -> Path:
-    """Table verdicts (:mod:`houbolt_tables.integrity`) of this session, kept apart
+    """Table verdicts (:mod:`houbolt_tables.lookup.integrity`) of this session, kept apart
     from the user's cache; child processes inherit the setting."""
     folder = tmp_path_factory.mktemp("verdicts")
     os.environ[CACHE_ENV] = str(folder)
@@ -33,7 +33,7 @@ def repo_env(verdict_cache) -> dict[str, str]:
 @pytest.fixture(scope="session")
 def ci_spec():
     """The spec of the session's table."""
-    from tablegen.spec import TableSpec
+    from tablegen.strip.spec import TableSpec
 
     return TableSpec.ci()
 
@@ -44,7 +44,7 @@ def ci_table_path(tmp_path_factory, ci_spec) -> Path:
 
     Tests must not modify this file: copy it first (see ``table_copy`` in the tests).
     """
-    from tablegen.generate import generate
+    from tablegen.strip.generate import generate
 
     path = tmp_path_factory.mktemp("ci_table") / ci_spec.filename
     return generate(ci_spec, path, n_jobs=2, progress=False)
@@ -59,8 +59,8 @@ def ci_table(ci_table_path) -> KernelTable:
 @pytest.fixture(scope="session")
 def airfoil_ci_path(tmp_path_factory) -> Path:
     """``AirfoilTableSpec.ci()`` (the 2-D kernel) built once into a temporary folder."""
-    from tablegen.generate2d import generate_airfoil
-    from tablegen.spec2d import AirfoilTableSpec
+    from tablegen.airfoil.generate import generate_airfoil
+    from tablegen.airfoil.spec import AirfoilTableSpec
 
     spec = AirfoilTableSpec.ci()
     return generate_airfoil(spec, tmp_path_factory.mktemp("airfoil_ci") / spec.filename, n_jobs=2)

@@ -19,7 +19,7 @@ from houbolt_tables import (
     richardson,
     solve,
 )
-from houbolt_tables.kernel2d import incompressible, singular_part
+from houbolt_tables.kernels.airfoil import incompressible, singular_part
 
 DATA = Path(__file__).parent / "data"
 

@@ -14,10 +14,11 @@ import time
 import h5py
 import pytest
 
-from houbolt_tables import schema
+from houbolt_tables.lookup import container
+from houbolt_tables.lookup.strip import layout
+from tablegen.airfoil.spec import AirfoilTableSpec
 from tablegen.cli import main
-from tablegen.spec import TableSpec
-from tablegen.spec2d import AirfoilTableSpec
+from tablegen.strip.spec import TableSpec
 
 COMMAND = [sys.executable, "-m", "tablegen.cli"]
 
@@ -41,7 +42,7 @@ def test_info(ci_table_path, repo_env):
     done = run(["info", ci_table_path], repo_env)
     assert done.returncode == 0, done.stderr
     for words in (
-        f"format          houbolt-kbar-table {schema.FORMAT_VERSION}",
+        f"format          houbolt-kbar-table {layout.FORMAT_VERSION}",
         "table version",
         "domain x_bridge",
         "conventions",
@@ -75,11 +76,11 @@ def test_verify_passes_and_fails(ci_table_path, tmp_path, repo_env):
     path = tmp_path / "overclaims.h5"
     shutil.copyfile(ci_table_path, path)
     with h5py.File(path, "r+") as f:
-        attrs = schema.read_attrs(f)
+        attrs = container.read_attrs(f)
         error = json.loads(attrs["interpolation_error"])
         attrs["interpolation_error"] = json.dumps({**error, "max": 1e-12, "bridge_max": 1e-12})
-        attrs[schema.ATTRS_DIGEST] = schema.attrs_digest(attrs)
-        schema.write_attrs(f, attrs)
+        attrs[container.ATTRS_DIGEST] = container.attrs_digest(attrs)
+        container.write_attrs(f, attrs)
     done = run(["verify", path, "--samples", "15"], repo_env)
     assert done.returncode == 1, done.stdout + done.stderr
 
@@ -308,7 +309,7 @@ def test_json_spec_is_named_after_its_file(tmp_path, repo_env):
     done = run(["generate", "--spec", spec_file, "--out", out, "--jobs", "1"], repo_env)
     assert done.returncode == 0, done.stderr
     with h5py.File(out, "r") as f:
-        attrs = schema.read_attrs(f)
+        attrs = container.read_attrs(f)
     assert attrs["table_version"] == "0.0.0"
     spec = TableSpec.from_json(attrs["spec"])
     assert (spec.name, spec.version, spec.filename) == ("my-wing", "0.0.0", "my-wing-0.0.0.h5")
@@ -318,7 +319,7 @@ def test_json_spec_is_named_after_its_file(tmp_path, repo_env):
     done = run(["generate", "--spec", spec_file, "--out", out, "--jobs", "1"], repo_env)
     assert done.returncode == 0, done.stderr
     with h5py.File(out, "r") as f:
-        assert TableSpec.from_json(schema.read_attrs(f)["spec"]).filename == "wing-2.1.0.h5"
+        assert TableSpec.from_json(container.read_attrs(f)["spec"]).filename == "wing-2.1.0.h5"
 
 
 @pytest.mark.parametrize("shipped", [TableSpec.default(), AirfoilTableSpec.default()])

@@ -15,12 +15,12 @@ import mpmath
 import numpy as np
 import pytest
 
-from houbolt_tables import schema
+from houbolt_tables.lookup.strip import layout
 from tablegen import nodes
+from tablegen.airfoil.spec import AirfoilTableSpec
 from tablegen.compare import compare_tables
 from tablegen.shipped import BUILD, build_shipped
-from tablegen.spec import TableSpec
-from tablegen.spec2d import AirfoilTableSpec
+from tablegen.strip.spec import TableSpec
 
 
 def sha(path: Path) -> str:
@@ -30,7 +30,7 @@ def sha(path: Path) -> str:
 def rewritten(src: Path, dst: Path, change) -> Path:
     """``src`` read, changed by ``change(contents) -> contents`` and written as the
     generator writes (every checksum valid)."""
-    schema.write(dst, change(schema.read(src)))
+    layout.write(dst, change(layout.read(src)))
     return dst
 
 
@@ -93,7 +93,7 @@ def test_axes_must_be_bit_identical(ci_table_path, tmp_path):
 
 
 def test_measured_error_may_move_one_unit_of_its_last_digit(ci_table_path, tmp_path):
-    stored = json.loads(schema.read(ci_table_path, data=False).attrs["interpolation_error"])
+    stored = json.loads(layout.read(ci_table_path, data=False).attrs["interpolation_error"])
 
     def with_error(maximum):
         def change(c):
@@ -280,13 +280,13 @@ def test_2d_table_float64_values_within_the_generators_precision(
 ):
     """The 2-D table's float64 T2 carries its quadrature's noise (a few 1e-12 of its
     scale): agreement to 1e-11 of the scale passes, a 1e-9 difference fails."""
-    from houbolt_tables import schema2d
+    from houbolt_tables.lookup.airfoil import layout as airfoil_layout
 
-    contents = schema2d.read(airfoil_ci_path)
+    contents = airfoil_layout.read(airfoil_ci_path)
     values = contents.values.copy()
     values[1, 10, 20] += relative * np.max(np.abs(values.real))
     rebuilt = tmp_path / "rebuilt.h5"
-    schema2d.write(rebuilt, dataclasses.replace(contents, values=values))
+    airfoil_layout.write(rebuilt, dataclasses.replace(contents, values=values))
     result = compare_tables(airfoil_ci_path, rebuilt)
     assert result.agrees is agrees, result.verdict
     if agrees:

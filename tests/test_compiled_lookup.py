@@ -1,5 +1,5 @@
-"""The compiled lookup (``houbolt_tables._lookup``) against the numpy reference path
-(``houbolt_tables.interp`` and ``transform``), and the choice between the paths."""
+"""The compiled lookup (``houbolt_tables.lookup.compiled``) against the numpy reference path
+(``houbolt_tables.lookup.interp`` and ``transform``), and the choice between the paths."""
 
 from __future__ import annotations
 

@@ -65,7 +65,7 @@ def test_python_block_runs(where, code, repo_env, tmp_path):
 
 
 def test_spec_json_is_a_table_spec():
-    from tablegen.spec import TableSpec
+    from tablegen.strip.spec import TableSpec
 
     (where, text), *_ = blocks("json")
     data = json.loads(text)
@@ -86,8 +86,7 @@ def test_tables_page_quotes_the_shipped_tables():
     new table version cannot leave the page describing the old one."""
     import h5py
 
-    from houbolt_tables.table import DEFAULT_TABLE
-    from houbolt_tables.table2d import DEFAULT_TABLE_2D
+    from houbolt_tables.lookup.shipped import DEFAULT_TABLE, DEFAULT_TABLE_2D
 
     text = (REPO / "docs/tables.md").read_text()
     for name in (DEFAULT_TABLE, DEFAULT_TABLE_2D):

@@ -23,15 +23,15 @@ import numpy as np
 import pytest
 
 from houbolt_tables import load_table
-from houbolt_tables.table import DEFAULT_TABLE
+from houbolt_tables.lookup.shipped import DEFAULT_TABLE
 from tablegen import TableSpec, generate
-from tablegen.generate2d import generate_airfoil
+from tablegen.airfoil.generate import generate_airfoil
+from tablegen.airfoil.spec import AirfoilTableSpec
 from tablegen.kernel import kbar
-from tablegen.spec2d import AirfoilTableSpec
 
 # The module, not the function: ``tablegen.generate`` is the function once the
 # package has been imported, so ``import tablegen.generate as gen`` would give that.
-gen = importlib.import_module("tablegen.generate")
+gen = importlib.import_module("tablegen.strip.generate")
 
 REPO = Path(__file__).resolve().parent.parent
 ARRAYS = ("t_real", "t_imag", "wake", "n", "u", "tau", "sigma", "tau_wake")
@@ -126,7 +126,7 @@ SLOW_BUILD = """
 import importlib, sys, time
 from tablegen import TableSpec
 
-gen = importlib.import_module("tablegen.generate")
+gen = importlib.import_module("tablegen.strip.generate")
 
 real = gen.compute_chunk
 
@@ -266,7 +266,7 @@ def test_failed_write_leaves_no_temporary(ci_spec, tmp_path, monkeypatch):
         Path(tmp).write_bytes(b"half a table")
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(gen.schema, "write", half_written)
+    monkeypatch.setattr(gen.layout, "write", half_written)
     with pytest.raises(gen.BuildInterrupted):
         generate(ci_spec, path, n_jobs=1, backend="sequential", progress=False)
     assert sorted(p.name for p in tmp_path.iterdir()) == [parts_of(path).name]

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from houbolt_tables.geometry import BoxGrid, Planform
+from houbolt_tables.surfaces.grid import BoxGrid
+from houbolt_tables.surfaces.planform import Planform
 
 
 def test_rectangle_points_by_hand():

@@ -8,7 +8,7 @@ import warnings
 import pytest
 
 from houbolt_tables import Planform, load_table, normalwash_matrix
-from houbolt_tables.guidance import recommend_grid
+from houbolt_tables.aero.guidance import recommend_grid
 
 K = (0.05, 0.1, 0.2, 0.3, 0.4, 0.5)
 # The report's tables as printed (Section VII), by Mach number: eps/c and lambda/c.

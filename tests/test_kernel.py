@@ -32,7 +32,7 @@ import pytest
 from scipy import integrate
 
 from houbolt_tables import load_table
-from houbolt_tables.steady import steady_kbar
+from houbolt_tables.kernels.steady import steady_kbar
 from tablegen import kernel as tk
 
 

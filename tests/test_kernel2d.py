@@ -1,4 +1,4 @@
-"""Tests of ``tablegen.kernel2d``, the compressible two-dimensional (Possio) kernel.
+"""Tests of ``tablegen.airfoil.kernel``, the compressible two-dimensional (Possio) kernel.
 
 Expected values come from evaluations that share no code with it:
 
@@ -29,7 +29,7 @@ import numpy as np
 import pytest
 from scipy.special import exp1
 
-from tablegen.kernel2d import kbar2d, remainder, remainder_row
+from tablegen.airfoil.kernel import kbar2d, remainder, remainder_row
 
 DATA_CSV = Path(__file__).parent / "data" / "possio_kernel_mpmath.csv"
 

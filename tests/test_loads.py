@@ -11,7 +11,7 @@ from panelaero import VLM
 from test_matrix import panelaero_grid
 
 from houbolt_tables import Planform, load_table
-from houbolt_tables.loads import (
+from houbolt_tables.aero.loads import (
     AeroMatrix,
     lift_coefficient,
     moment_coefficient,

@@ -15,8 +15,9 @@ import pytest
 from panelaero import DLM, VLM
 
 from houbolt_tables import load_table
-from houbolt_tables.geometry import BoxGrid, Planform
-from houbolt_tables.matrix import normalwash_matrix
+from houbolt_tables.aero.normalwash import normalwash_matrix
+from houbolt_tables.surfaces.grid import BoxGrid
+from houbolt_tables.surfaces.planform import Planform
 from tablegen.kernel import kbar
 
 

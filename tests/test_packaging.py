@@ -14,9 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from houbolt_tables.integrity import MANIFEST
-from houbolt_tables.table import DEFAULT_TABLE
-from houbolt_tables.table2d import DEFAULT_TABLE_2D
+from houbolt_tables.lookup.integrity import MANIFEST
+from houbolt_tables.lookup.shipped import DEFAULT_TABLE, DEFAULT_TABLE_2D
 
 ROOT = Path(__file__).resolve().parent.parent
 #: What a wheel build reads: the packages, the tables and the build configuration.
@@ -72,7 +71,7 @@ def test_wheel_holds_exactly_the_manifests_tables(wheel):
     assert shipped_names() == {DEFAULT_TABLE, DEFAULT_TABLE_2D}
     names = archive.namelist()
     assert not [n for n in names if ".build" in n or ".parts" in n or n.endswith(".tmp")]
-    assert "houbolt_tables/table.py" in names and "tablegen/kernel.py" in names
+    assert "houbolt_tables/lookup/strip/table.py" in names and "tablegen/strip/kernel.py" in names
     manifest = json.loads(archive.read(f"houbolt_tables/_tables/{MANIFEST}"))
     for table, entry in manifest["files"].items():
         assert archive.getinfo(f"houbolt_tables/_tables/{table}").file_size == entry["size"]
@@ -104,7 +103,7 @@ def test_installed_wheel_loads_its_table_from_another_folder(wheel, tmp_path):
         "import json, houbolt_tables\n"
         "t = houbolt_tables.load_table()\n"
         "x = t.kbar(0.5, 1, 0.3, 0.5)\n"
-        "print(json.dumps([str(t.source), str(t.table2d.source), houbolt_tables.__file__,"
+        "print(json.dumps([str(t.source), str(t.airfoil.source), houbolt_tables.__file__,"
         " t.version, float(x.real), float(x.imag)]))\n"
     )
     elsewhere = tmp_path / "elsewhere"

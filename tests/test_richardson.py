@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from houbolt_tables.richardson import richardson
+from houbolt_tables.aero.richardson import richardson
 
 
 @pytest.mark.parametrize("order", [1, 2, 3])

@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from houbolt_tables import load_table
-from houbolt_tables.integrity import MANIFEST, file_sha256
-from houbolt_tables.table import DEFAULT_TABLE, default_table_path
+from houbolt_tables.lookup.integrity import MANIFEST, file_sha256
+from houbolt_tables.lookup.shipped import DEFAULT_TABLE, shipped_path
 from tablegen import TableSpec
 from tablegen.kernel import kbar, kbar_row
 
@@ -26,7 +26,7 @@ def table():
 
 
 def test_found_and_matches_manifest(table):
-    path = default_table_path()
+    path = shipped_path(DEFAULT_TABLE)
     assert path.name == DEFAULT_TABLE
     entry = json.loads((path.parent / MANIFEST).read_text())["files"][DEFAULT_TABLE]
     assert file_sha256(path) == entry["sha256"]

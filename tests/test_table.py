@@ -20,7 +20,9 @@ import h5py
 import numpy as np
 import pytest
 
-from houbolt_tables import KernelTable, TableFormatError, TableNotFoundError, load_table, schema
+from houbolt_tables import KernelTable, TableFormatError, TableNotFoundError, load_table
+from houbolt_tables.lookup import container
+from houbolt_tables.lookup.strip import layout
 from tablegen import kernel
 
 REPO = Path(__file__).resolve().parent.parent
@@ -87,7 +89,7 @@ def names_word(message: str, word: str) -> bool:
 # --------------------------------------------------------------------------
 
 
-def synthetic_contents(seed: int = 3) -> schema.TableContents:
+def synthetic_contents(seed: int = 3) -> layout.TableContents:
     """Contents unrelated to the generator: random values on small uniform axes."""
     rng = np.random.default_rng(seed)
     shape = (2, 3, 5, 4, 6)
@@ -102,7 +104,7 @@ def synthetic_contents(seed: int = 3) -> schema.TableContents:
         "kappa0": 0.02,
         "kappa1": 0.75,
     }
-    return schema.TableContents(
+    return layout.TableContents(
         n=np.arange(3, dtype=np.int32),
         u=np.linspace(-1.0, 2.0, 6),
         tau=np.linspace(0.0, 3.0, 5),
@@ -120,8 +122,8 @@ def synthetic_contents(seed: int = 3) -> schema.TableContents:
 def test_write_read_round_trip_is_exact(tmp_path):
     original = synthetic_contents()
     path = tmp_path / "synthetic.h5"
-    schema.write(path, original)
-    back = schema.read(path)
+    layout.write(path, original)
+    back = layout.read(path)
     for name in ("n", "u", "tau", "sigma", "x_abs", "kappa", "mach", "values", "tau_wake", "wake"):
         a, b = getattr(original, name), getattr(back, name)
         assert b.dtype == a.dtype, name
@@ -129,17 +131,17 @@ def test_write_read_round_trip_is_exact(tmp_path):
         assert np.array_equal(a, b), name
     for key, value in original.attrs.items():
         assert back.attrs[key] == value, key
-    assert back.attrs["format"] == schema.FORMAT_NAME
-    assert back.attrs["format_version"] == schema.FORMAT_VERSION
-    assert set(json.loads(back.attrs["data_sha256"])) == set(schema.CHECKED)
+    assert back.attrs["format"] == layout.FORMAT_NAME
+    assert back.attrs["format_version"] == layout.FORMAT_VERSION
+    assert set(json.loads(back.attrs["data_sha256"])) == set(layout.CHECKED)
     with h5py.File(path, "r") as f:
         assert np.array_equal(f["side"][()], [-1, 1])
 
 
 def test_rewriting_a_read_table_changes_nothing(ci_table_path, tmp_path):
-    first = schema.read(ci_table_path)
-    schema.write(tmp_path / "again.h5", first)
-    second = schema.read(tmp_path / "again.h5")
+    first = layout.read(ci_table_path)
+    layout.write(tmp_path / "again.h5", first)
+    second = layout.read(tmp_path / "again.h5")
     for name in ("n", "u", "tau", "sigma", "values", "tau_wake", "wake"):
         assert np.array_equal(getattr(first, name), getattr(second, name)), name
     assert first.attrs == second.attrs
@@ -271,8 +273,8 @@ def test_bridge_shared_frequency_path_equals_general_path(ci_table, ci_spec):
 def test_table_without_bridge_refuses_small_x(tmp_path):
     """A table built without a bridge (bridge_nodes = 0, as format 1.0 files are)
     reads, and says |X| < x_min is outside it for every n."""
-    from tablegen.generate import generate
-    from tablegen.spec import TableSpec
+    from tablegen.strip.generate import generate
+    from tablegen.strip.spec import TableSpec
 
     spec = TableSpec(
         name="nobridge", x_min=0.2, x_max=2.0, x_nodes=8, n_max=1, kappa_max=0.5,
@@ -522,7 +524,7 @@ def attribute_byte(path: Path, name: str, offset: int = 0) -> int:
 def json_attribute_byte(path: Path, name: str, pattern: str) -> int:
     """Position of the first group of regex ``pattern`` in a JSON attribute."""
     with h5py.File(path, "r") as f:
-        match = re.search(pattern, schema.read_attrs(f)[name])
+        match = re.search(pattern, container.read_attrs(f)[name])
     assert match, (name, pattern)
     return attribute_byte(path, name, match.start(1))
 
@@ -639,15 +641,15 @@ def test_wrong_format_major_version(ci_table_path, tmp_path):
         f.attrs["format_version"] = "2.0.0"
     message = str(assert_refused(path))
     assert "2.0.0" in message
-    assert schema.FORMAT_VERSION in message
+    assert layout.FORMAT_VERSION in message
 
 
 def rewrite_attrs(path: Path, **changes) -> None:
     """Change attributes as a genuine writer would: with a valid attribute checksum."""
     with h5py.File(path, "r+") as f:
-        schema.write_attrs(f, changes)
-        digest = schema.attrs_digest(schema.read_attrs(f))
-        schema.write_attrs(f, {schema.ATTRS_DIGEST: digest})
+        container.write_attrs(f, changes)
+        digest = container.attrs_digest(container.read_attrs(f))
+        container.write_attrs(f, {container.ATTRS_DIGEST: digest})
 
 
 def test_attribute_edited_without_checksum_refused(ci_table_path, tmp_path):
@@ -658,7 +660,7 @@ def test_attribute_edited_without_checksum_refused(ci_table_path, tmp_path):
 
 
 def test_newer_minor_version_is_read(ci_table_path, ci_table, ci_spec, tmp_path):
-    major = schema.FORMAT_VERSION.split(".")[0]
+    major = layout.FORMAT_VERSION.split(".")[0]
     path = table_copy(ci_table_path, tmp_path)
     rewrite_attrs(path, format_version=f"{major}.7.3")
     points = probe_points(ci_spec)
@@ -667,13 +669,13 @@ def test_newer_minor_version_is_read(ci_table_path, ci_table, ci_spec, tmp_path)
 
 def test_newer_minor_version_with_a_new_dataset_is_read(ci_table_path, ci_table, ci_spec, tmp_path):
     """A later 1.x may add a checksummed dataset this reader does not know: it reads."""
-    major = schema.FORMAT_VERSION.split(".")[0]
+    major = layout.FORMAT_VERSION.split(".")[0]
     path = table_copy(ci_table_path, tmp_path)
     extra = np.arange(5.0)
     with h5py.File(path, "r+") as f:
         f.create_dataset("future_axis", data=extra)
-        digests = json.loads(schema.read_attrs(f)["data_sha256"])
-    digests["future_axis"] = schema.array_digest(extra)
+        digests = json.loads(container.read_attrs(f)["data_sha256"])
+    digests["future_axis"] = container.array_digest(extra)
     rewrite_attrs(path, format_version=f"{major}.9.0", data_sha256=json.dumps(digests))
     points = probe_points(ci_spec)
     assert np.array_equal(load_table(path).kbar(*points), ci_table.kbar(*points))
@@ -684,7 +686,9 @@ def test_bridge_checksums_without_its_attribute_refused(ci_table_path, tmp_path)
     path = table_copy(ci_table_path, tmp_path)
     with h5py.File(path, "r+") as f:
         del f.attrs["bridge_transform"]
-        f.attrs[schema.ATTRS_DIGEST] = np.bytes_(schema.attrs_digest(schema.read_attrs(f)).encode())
+        f.attrs[container.ATTRS_DIGEST] = np.bytes_(
+            container.attrs_digest(container.read_attrs(f)).encode()
+        )
     assert "incomplete" in str(assert_refused(path))
 
 
@@ -716,7 +720,7 @@ def test_recorded_transform_version_is_the_one_decoded(ci_table_path, ci_table, 
 def test_unknown_interpolation_scheme_refused(ci_table_path, tmp_path):
     path = table_copy(ci_table_path, tmp_path)
     with h5py.File(path, "r") as f:
-        scheme = json.loads(schema.read_attrs(f)["interpolation"])
+        scheme = json.loads(container.read_attrs(f)["interpolation"])
     rewrite_attrs(path, interpolation=json.dumps({**scheme, "scheme": "cubic-spline"}))
     assert "cubic-spline" in str(assert_refused(path))
 
@@ -850,7 +854,7 @@ def test_xarray_h5netcdf(ci_table_path, ci_spec):
         cell = ds["t_real"].sel(side=1, n=2).isel(tau=3, sigma=4, u=5)
         with h5py.File(ci_table_path, "r") as f:
             assert float(cell) == f["t_real"][1, 2, 3, 4, 5]
-        assert ds.attrs["format"] == schema.FORMAT_NAME
+        assert ds.attrs["format"] == layout.FORMAT_NAME
 
 
 # --------------------------------------------------------------------------

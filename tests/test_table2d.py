@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 
 from houbolt_tables import TableFormatError, TableNotFoundError, load_table
-from houbolt_tables.kernel2d import singular_part
-from houbolt_tables.table2d import DEFAULT_TABLE_2D, load_airfoil_table
-from tablegen.generate2d import random_points, relative_error
-from tablegen.kernel2d import kbar2d
-from tablegen.spec2d import AirfoilTableSpec
+from houbolt_tables.kernels.airfoil import singular_part
+from houbolt_tables.lookup.shipped import DEFAULT_TABLE_2D, load_airfoil_table
+from tablegen.airfoil.generate import random_points, relative_error
+from tablegen.airfoil.kernel import kbar2d
+from tablegen.airfoil.spec import AirfoilTableSpec
 
 
 @pytest.fixture(scope="module")
@@ -111,16 +111,28 @@ def test_damaged_and_foreign_files(airfoil_ci_path, ci_table_path, tmp_path):
         load_airfoil_table(tmp_path / "missing.h5")
 
 
-def test_a_3d_table_finds_the_2d_table_beside_it(ci_table_path, airfoil_ci_path, tmp_path):
-    folder = tmp_path / "pair"
-    folder.mkdir()
-    shutil.copyfile(ci_table_path, folder / "mine.h5")
-    table = load_table(folder / "mine.h5")
-    # None beside it: the shipped one.
-    assert table.table2d.source.name == DEFAULT_TABLE_2D
-    assert table.table2d.source.parent != folder
-    shutil.copyfile(airfoil_ci_path, folder / DEFAULT_TABLE_2D)
-    assert load_table(folder / "mine.h5").table2d.source.parent == folder
+def test_the_2d_table_is_paired_explicitly(ci_table_path, airfoil_ci_path):
+    """The shipped pair by default; a table of one's own comes with the 2-D table named
+    (or none, and airfoil grids at M > 0 say what to pass): no hidden file reading."""
+    from houbolt_tables import Airfoil, load_airfoil_table, normalwash_matrix
+
+    assert load_table().airfoil.source.name == DEFAULT_TABLE_2D
+    mine = load_table(ci_table_path)
+    assert mine.airfoil is None
+    grid = Airfoil(1.0).grid(8)
+    with pytest.raises(ValueError, match=r"load_table\(path, airfoil=\.\.\.\)"):
+        normalwash_matrix(grid, mine, mach=0.5, k=0.5, ref_chord=1.0)
+    normalwash_matrix(grid, mine, mach=0.0, k=0.5, ref_chord=1.0)  # closed form: no table
+    paired = load_table(ci_table_path, airfoil=airfoil_ci_path)
+    assert paired.airfoil.source == airfoil_ci_path
+    opened = load_airfoil_table(airfoil_ci_path)
+    assert load_table(ci_table_path, airfoil=opened).airfoil is opened
+    a = normalwash_matrix(grid, paired, mach=0.5, k=0.5, ref_chord=1.0)
+    b = normalwash_matrix(grid, load_table(airfoil=airfoil_ci_path), mach=0.5, k=0.5,
+                          ref_chord=1.0)  # fmt: skip
+    assert np.array_equal(a, b)
+    with pytest.warns(DeprecationWarning, match="airfoil"):
+        assert paired.table2d is paired.airfoil
 
 
 def test_command_line_info_and_verify(airfoil_ci_path, repo_env):

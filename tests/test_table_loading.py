@@ -12,7 +12,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from houbolt_tables import KernelTable, TableFormatError, integrity, load_table, schema
+from houbolt_tables import KernelTable, TableFormatError, load_table
+from houbolt_tables.lookup import integrity
+from houbolt_tables.lookup.strip import layout
 
 DAY_NS = 86_400 * 10**9
 
@@ -29,7 +31,7 @@ def settled_copy(src: Path, folder: Path) -> Path:
 
 def test_values_are_read_as_lookups_need_them(ci_table_path, ci_spec):
     table = load_table(ci_table_path)
-    eager = KernelTable(schema.read(ci_table_path), source=ci_table_path)
+    eager = KernelTable(layout.read(ci_table_path), source=ci_table_path)
     assert table._strips_read == 0 and table._bridge is None
     x = np.array([-3.0, -0.5, 0.7, 4.0])
     assert np.array_equal(table.kbar(x, 1, 0.4, 0.3), eager.kbar(x, 1, 0.4, 0.3))
@@ -68,7 +70,7 @@ def test_verdict_spares_the_whole_file_check(ci_table_path, tmp_path, monkeypatc
     load_table(path)
     calls = []
     monkeypatch.setattr(integrity, "file_sha256", lambda p: calls.append(p))
-    monkeypatch.setattr(schema, "check_data", lambda p: calls.append(p))
+    monkeypatch.setattr(layout, "check_data", lambda p: calls.append(p))
     load_table(path).kbar(1.0, 1, 0.3, 0.3)
     assert calls == []
 
@@ -127,7 +129,7 @@ def test_damaged_cache_is_ignored(ci_table_path, tmp_path, monkeypatch):
 
 
 def test_reprs_say_version_source_and_domain(ci_table_path, airfoil_ci_path, ci_spec):
-    from houbolt_tables.table2d import load_airfoil_table
+    from houbolt_tables import load_airfoil_table
 
     table = load_table(ci_table_path)
     text = repr(table)

@@ -3,7 +3,7 @@
 Computes ``F = rho U lambda^2 Kbar`` (the project's canonical nondimensional
 strip-averaged kernel, conventions of the shared reference notes ``kernel-notes.md``) at a
 fixed list of points with mpmath and writes them to ``tests/data/kbar_mpmath.csv``.  It is
-an independent check of the double-precision kernel in ``tablegen/kernel.py``: it shares no
+an independent check of the double-precision kernel in ``tablegen/strip/kernel.py``: it shares no
 code with it, does not import it, and uses a different formulation (the Landahl form of the
 point kernel with the spanwise average outermost, instead of the even/odd xi-first form).
 

@@ -3,7 +3,7 @@
 Computes ``F2D(X)`` (per unit span; conventions of the shared reference notes
 ``kernel-notes.md``, section "Compressible (Possio) two-dimensional kernel") at a fixed
 list of points with mpmath and writes them to ``tests/data/possio_kernel_mpmath.csv``. It
-is an independent check of ``tablegen/kernel2d.py``: it does not import it or
+is an independent check of ``tablegen/airfoil/kernel.py``: it does not import it or
 ``houbolt_tables``, and uses mpmath's own Hankel functions, exponential integral and
 quadrature throughout.
 

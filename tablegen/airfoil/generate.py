@@ -1,6 +1,6 @@
 """Building the two-dimensional (Possio) kernel table.
 
-Each Mach node is one row: the direct kernel (:mod:`tablegen.kernel2d`) at
+Each Mach node is one row: the direct kernel (:mod:`tablegen.airfoil.kernel`) at
 kappa = 1 over all q nodes of both signs, which shares one cumulative
 quadrature (``X F2D`` depends on q = kappa X and M only). The rows are
 computed by joblib workers; the whole table takes seconds, so an interrupted
@@ -18,12 +18,13 @@ import joblib
 import numpy as np
 from tqdm.auto import tqdm
 
-from houbolt_tables import __version__, schema2d, transform2d
-from houbolt_tables.kernel2d import singular_part
-from houbolt_tables.table2d import AirfoilKernelTable
-from tablegen.generate import in_blocks, refuse_shipped_name, write_atomic
-from tablegen.kernel2d import kbar2d, remainder_row
-from tablegen.spec2d import AirfoilTableSpec
+from houbolt_tables._version import __version__
+from houbolt_tables.kernels.airfoil import singular_part
+from houbolt_tables.lookup.airfoil import layout, transform
+from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
+from tablegen.airfoil.kernel import kbar2d, remainder_row
+from tablegen.airfoil.spec import AirfoilTableSpec
+from tablegen.strip.generate import in_blocks, refuse_shipped_name, write_atomic
 
 log = logging.getLogger(__name__)
 
@@ -35,7 +36,7 @@ def compute_row(spec: AirfoilTableSpec, mach: float) -> np.ndarray:
     f = singular_part(q, 1.0, mach)
     if mach > 0:
         f = f + remainder_row(q, 1.0, mach)
-    return transform2d.encode(q * f, q, mach).reshape(2, len(q_abs))
+    return transform.encode(q * f, q, mach).reshape(2, len(q_abs))
 
 
 def generate_airfoil(
@@ -52,7 +53,7 @@ def generate_airfoil(
     ----------
     spec : AirfoilTableSpec
         What to tabulate. A spec with a shipped table's (name, version) must be
-        that table's spec (:func:`tablegen.generate.refuse_shipped_name`).
+        that table's spec (:func:`tablegen.strip.generate.refuse_shipped_name`).
     path : str or Path
         The table file to write (its folder is created if missing).
     n_jobs : int
@@ -101,13 +102,13 @@ def generate_airfoil(
         "domain": json.dumps(spec.domain, sort_keys=True),
         "q_min": spec.q_min,
     }
-    contents = schema2d.AirfoilTableContents(
+    contents = layout.AirfoilTableContents(
         s=spec.s, u=spec.u, mach=spec.mach, q_abs=spec.q_abs, values=values, attrs=attrs
     )
     error = measure_error(AirfoilKernelTable(contents), spec, progress=progress)
     attrs["interpolation_error"] = json.dumps(error)
     log.info("%s: writing", path)
-    write_atomic(path, schema2d.write, contents)
+    write_atomic(path, layout.write, contents)
     log.info("%s: written", path)
     return path
 

@@ -21,7 +21,7 @@ kappa and M, which is what a table holds:
   2.8e-5 at n = 2, kappa = 2, X ~ 10; measured on the default nodes);
 * ``S = Fs`` upstream and ``(1 - w) Fs + w (Cs_n - Fs)`` downstream, with
   ``Fs`` the steady kernel and ``Cs_n`` the steady wake constant
-  (:mod:`houbolt_tables.steady`): positive on both sides, the size of what
+  (:mod:`houbolt_tables.kernels.steady`): positive on both sides, the size of what
   it divides.
 
 For n != 0 the kernel is smooth through X = 0, and tables hold it there
@@ -40,7 +40,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from houbolt_tables.steady import steady_wake, strip_average
+from houbolt_tables.kernels.steady import steady_wake, strip_average
 
 #: Downstream hand-over point from the near form to the wake form, in strips per n,
 #: of each version of the tabulated quantity (the name a table file records).

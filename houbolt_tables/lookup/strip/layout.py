@@ -1,7 +1,7 @@
 """The table file format: the one definition that the writer and the reader follow.
 
 A table file is HDF5 (read and written through h5py) holding, for one grid of
-nodes, the tabulated quantity ``T`` of :mod:`houbolt_tables.transform` and the
+nodes, the tabulated quantity ``T`` of :mod:`houbolt_tables.lookup.strip.transform` and the
 wake constant ``C_n(kappa)``. Its layout, format version ``FORMAT_VERSION``:
 
 datasets (axes are HDF5 dimension scales, so xarray shows named dimensions)
@@ -16,7 +16,7 @@ datasets (axes are HDF5 dimension scales, so xarray shows named dimensions)
         finer uniform tau grid (it is one-dimensional, so it costs nothing)
     ``n_bridge`` (nb,) int32, ``x_bridge`` (xb,) float64, ``bridge_real``,
         ``bridge_imag`` (n_bridge, tau, sigma, x_bridge) float32 (since 1.1.0,
-        optional): ``T_bridge`` of :mod:`houbolt_tables.transform` for the
+        optional): ``T_bridge`` of :mod:`houbolt_tables.lookup.strip.transform` for the
         strips n = 1 .. n_max on uniform nodes of X through X = 0, where the
         log|X| axis cannot go (attribute ``bridge_transform`` names it)
 
@@ -42,18 +42,24 @@ file (no bridge) reads as a table whose domain leaves out |X| < x_min.
 
 from __future__ import annotations
 
-import hashlib
 import json
-import re
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from houbolt_tables import transform
+from houbolt_tables.lookup import container
+from houbolt_tables.lookup.container import (
+    ATTRS_DIGEST,
+    STORAGE,
+    TableFormatError,
+    array_digest,
+    attrs_digest,
+    read_checked,
+    write_attrs,
+)
+from houbolt_tables.lookup.strip import transform
 
 FORMAT_NAME = "houbolt-kbar-table"
 FORMAT_VERSION = "1.1.0"
@@ -76,7 +82,6 @@ BRIDGE_AXES = ("n_bridge", "tau", "sigma", "x_bridge")
 BRIDGE_DATA = ("bridge_real", "bridge_imag")
 BRIDGE = ("n_bridge", "x_bridge", *BRIDGE_DATA)
 CHECKED = (*AXES, *AUX_AXES, *DATA, WAKE_AXIS, WAKE)
-ATTRS_DIGEST = "attrs_sha256"
 REQUIRED_ATTRS = (
     "format",
     "format_version",
@@ -97,21 +102,6 @@ REQUIRED_ATTRS = (
 )
 
 
-#: How the data arrays of both table formats are stored: compressed, each chunk
-#: checksummed, no timestamps (equal contents give equal bytes).
-STORAGE = {
-    "compression": "gzip",
-    "compression_opts": 6,
-    "shuffle": True,
-    "fletcher32": True,
-    "track_times": False,
-}
-
-
-class TableFormatError(ValueError):
-    """A table file is damaged, foreign, or of another format version."""
-
-
 def kappa_coordinate(kappa: ArrayLike, kappa0: float, kappa1: float) -> NDArray[np.float64]:
     """``tau = asinh(kappa/kappa0) + kappa/kappa1``: logarithmic spacing between
     kappa0 and kappa1 (features at kappa ~ 1/|X| and 1/n), uniform above."""
@@ -124,12 +114,6 @@ def mach_coordinate(mach: ArrayLike) -> NDArray[np.float64]:
     kernel, become exponentials in sigma, so pad nodes below M = 0 are as
     smooth as those near the top."""
     return np.arctanh(np.asarray(mach, dtype=float))
-
-
-def array_digest(values: NDArray) -> str:
-    """SHA-256 of an array's values in little-endian, C-ordered bytes."""
-    arr = np.ascontiguousarray(values)
-    return hashlib.sha256(arr.astype(arr.dtype.newbyteorder("<"), copy=False).tobytes()).hexdigest()
 
 
 @dataclass(frozen=True)
@@ -255,21 +239,6 @@ def write(path, contents: TableContents) -> None:
         write_attrs(f, attrs)
 
 
-def write_attrs(obj, attrs: dict[str, Any]) -> None:
-    """Store attributes on an h5py object as the format does: strings fixed-length."""
-    for key in sorted(attrs):
-        value = attrs[key]
-        obj.attrs[key] = np.bytes_(value.encode()) if isinstance(value, str) else value
-
-
-def attrs_digest(attrs: dict[str, Any]) -> str:
-    """SHA-256 of the attributes (all but the digest itself) as canonical JSON."""
-    payload = {k: v for k, v in attrs.items() if k != ATTRS_DIGEST}
-    return hashlib.sha256(json.dumps(payload, sort_keys=True).encode()).hexdigest()
-
-
-_PIECE = 8 << 20
-
 #: The large arrays: read as lookups need them (``read(path, data=False)``), and
 #: checked whole by :func:`check_data`.
 DEFERRED = (*DATA, *BRIDGE_DATA)
@@ -354,7 +323,7 @@ def read_values(path, out: NDArray[np.complex64], first: int) -> None:
     """
     import h5py
 
-    with _reading(path, "t_real, t_imag"), h5py.File(path, "r") as f:
+    with container.reading(path, "t_real, t_imag"), h5py.File(path, "r") as f:
         real, imag = f["t_real"], f["t_imag"]
         for side in range(out.shape[0]):
             for i in range(out.shape[1]):
@@ -373,7 +342,7 @@ def read_bridge(path, shape: tuple[int, ...]) -> NDArray[np.complex64]:
     import h5py
 
     bridge = np.empty(shape, dtype=np.complex64)
-    with _reading(path, "bridge_real, bridge_imag"), h5py.File(path, "r") as f:
+    with container.reading(path, "bridge_real, bridge_imag"), h5py.File(path, "r") as f:
         bridge.real = f["bridge_real"][()]
         bridge.imag = f["bridge_imag"][()]
     return bridge
@@ -388,142 +357,4 @@ def check_data(path) -> None:
     TableFormatError
         If one fails its checksum or cannot be read.
     """
-    import h5py
-
-    with _reading(path, "data arrays"), h5py.File(path, "r") as f:
-        digests = json.loads(read_attrs(f)["data_sha256"])
-        for name in DEFERRED:
-            if name not in digests:
-                continue
-            dset = f[name]
-            digest = hashlib.sha256()
-            # Read in C-ordered pieces of whole chunks (leading axes of chunk length 1),
-            # of at most _PIECE bytes where chunks allow: the running digest is that of
-            # array_digest(dset[()]).
-            lead = next(i for i, c in enumerate(dset.chunks or (0,)) if c != 1)
-            while lead and np.prod(dset.shape[lead - 1 :]) * dset.dtype.itemsize <= _PIECE:
-                lead -= 1
-            for index in np.ndindex(*dset.shape[:lead]):
-                piece = np.ascontiguousarray(dset[index])
-                digest.update(piece.astype(piece.dtype.newbyteorder("<"), copy=False))
-            if digest.hexdigest() != digests[name]:
-                raise TableFormatError(f"{path}: checksum mismatch in dataset '{name}'")
-
-
-@contextmanager
-def _reading(path, what: str) -> Iterator[None]:
-    """Turn whatever a damaged file makes h5py raise into a TableFormatError."""
-    try:
-        yield
-    except (TableFormatError, FileNotFoundError):
-        raise
-    except Exception as exc:
-        raise TableFormatError(
-            f"{path}: damaged table: cannot read {what} ({type(exc).__name__}: {exc})"
-        ) from exc
-
-
-def read_checked(
-    path,
-    format_name: str,
-    format_version: str,
-    required: tuple[str, ...],
-    expected: dict[str, str],
-    datasets: Callable[[dict[str, Any]], tuple[str, ...]],
-    known: tuple[str, ...] = (),
-    *,
-    deferred: tuple[str, ...] = (),
-) -> tuple[dict[str, Any], dict[str, NDArray]]:
-    """Open a table file of any of the package's formats and check it whole.
-
-    ``datasets(attrs)`` names the arrays to read; each must have its checksum in
-    ``data_sha256``. Checksums of other datasets are allowed (a newer minor
-    version's additions) unless they name one of ``known``, the datasets this
-    reader knows but was not told to read (the file contradicts itself).
-    ``expected`` holds attribute values the reader insists on, compared after
-    ``datasets`` was called. Of the named arrays, those in ``deferred`` are
-    neither read nor checked here (the caller reads and checks them later).
-
-    Raises
-    ------
-    TableFormatError
-        If the file is not HDF5, carries another format tag or major version,
-        lacks a required attribute, or fails a checksum.
-    FileNotFoundError
-        If there is no file at ``path``.
-    """
-    import h5py
-
-    try:
-        f = h5py.File(path, "r")
-    except FileNotFoundError:
-        raise
-    except Exception as exc:  # h5py raises OSError, and others on damaged superblocks
-        raise TableFormatError(f"{path}: not a readable HDF5 file ({exc})") from exc
-    try:
-        with f:
-            attrs = read_attrs(f)
-            _check_format(path, attrs, format_name, format_version, required)
-            names = datasets(attrs)
-            _check_values(path, attrs, expected)
-            arrays = {name: f[name][()] for name in names if name not in deferred}
-            missing = [name for name in names if name in deferred and name not in f]
-    except TableFormatError:
-        raise
-    except Exception as exc:  # whatever a damaged file makes h5py raise
-        raise TableFormatError(
-            f"{path}: damaged or incomplete table ({type(exc).__name__}: {exc})"
-        ) from exc
-    digests = json.loads(attrs["data_sha256"])
-    if missing or not set(names) <= set(digests) or set(digests) - set(names) & set(known):
-        raise TableFormatError(
-            f"{path}: damaged or incomplete table (checksums listed for {sorted(digests)}, "
-            f"datasets {sorted(names)}{', missing ' + str(missing) if missing else ''})"
-        )
-    for name in arrays:
-        if digests[name] != array_digest(arrays[name]):
-            raise TableFormatError(f"{path}: checksum mismatch in dataset '{name}'")
-    return attrs, arrays
-
-
-def _check_format(
-    path, attrs: dict[str, Any], format_name: str, format_version: str, required: tuple[str, ...]
-) -> None:
-    """Refuse foreign, damaged or other-major-version attributes."""
-    if attrs.get("format") != format_name:
-        raise TableFormatError(f"{path}: not a houbolt-tables {format_name} file (no format tag)")
-    version = str(attrs.get("format_version", "?"))
-    match = re.fullmatch(r"(\d+)\.(\d+)\.(\d+)", version)
-    if match is None or int(match.group(1)) != int(format_version.split(".")[0]):
-        raise TableFormatError(
-            f"{path}: table format version {version} cannot be read by this reader "
-            f"(format version {format_version}); rebuild the table or use a matching package"
-        )
-    missing = sorted(set(required) - set(attrs))
-    if missing:
-        raise TableFormatError(f"{path}: damaged or incomplete table (no attribute {missing})")
-    if attrs[ATTRS_DIGEST] != attrs_digest(attrs):
-        raise TableFormatError(f"{path}: checksum mismatch in the file's attributes")
-
-
-def _check_values(path, attrs: dict[str, Any], expected: dict[str, str]) -> None:
-    """Refuse a tabulated quantity or axis map this reader does not know."""
-    for key, value in expected.items():
-        if attrs.get(key) != value:
-            raise TableFormatError(
-                f"{path}: the table's {key} is {attrs.get(key)!r}; this reader knows {value!r}"
-            )
-
-
-def read_attrs(obj) -> dict[str, Any]:
-    """The attributes of an h5py object as plain Python values (str, float, int)."""
-    return {key: _plain(obj.attrs[key]) for key in obj.attrs}
-
-
-def _plain(value: Any) -> Any:
-    """HDF5 attribute values as plain Python objects."""
-    if isinstance(value, bytes):
-        return value.decode()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
+    container.check_digests(path, DEFERRED)

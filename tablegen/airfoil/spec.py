@@ -7,16 +7,16 @@ from dataclasses import dataclass
 import numpy as np
 
 from tablegen import nodes
-from tablegen.spec import JsonSpec
+from tablegen.jsonspec import JsonSpec
 
 
 @dataclass(frozen=True)
 class AirfoilTableSpec(JsonSpec):
     """Axes and sampling of one 2-D kernel table.
 
-    The tabulated quantity is :mod:`houbolt_tables.transform2d`'s ``T2`` on
+    The tabulated quantity is :mod:`houbolt_tables.lookup.airfoil.transform`'s ``T2`` on
     uniform nodes of ``u = log|q|`` (``q = kappa X``, both signs) and of
-    ``s = sqrt(atanh M)`` from M = 0 (:mod:`houbolt_tables.schema2d`).
+    ``s = sqrt(atanh M)`` from M = 0 (:mod:`houbolt_tables.lookup.airfoil.layout`).
 
     Attributes
     ----------

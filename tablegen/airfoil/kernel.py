@@ -8,7 +8,7 @@ Per unit span, with lengths in any unit, ``kappa = omega / U`` in the inverse un
     g(xi) = -(i pi mu / beta) H1^(2)(mu |xi|) / |xi|.
 
 Its ``(2/beta)/xi^2`` part is integrated in closed form by
-:func:`houbolt_tables.kernel2d.singular_part` (at M = 0 that is the whole kernel,
+:func:`houbolt_tables.kernels.airfoil.singular_part` (at M = 0 that is the whole kernel,
 eq 67). This module computes the rest, the ordinary integral
 
     R(X) = (beta^2/4pi) e^{-i kappa X} Int_{-inf}^{X} [g(xi) - (2/beta)/xi^2] e^{i a xi} dxi,
@@ -67,7 +67,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy.special import digamma, gammaln, hankel2
 
 from houbolt_tables import _validate
-from houbolt_tables.kernel2d import singular_part
+from houbolt_tables.kernels.airfoil import singular_part
 
 __all__ = ["kbar2d", "remainder", "remainder_row"]
 

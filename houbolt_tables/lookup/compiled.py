@@ -5,8 +5,8 @@ memory traffic: stencil weights, a gather of 6^3 values per point and the
 tensor sum each pass over arrays of all points, and a single point pays for
 hundreds of small array operations. Here each point is one pass of a loop:
 its stencils, its 216 table values and its decoding, in registers. The
-arithmetic is that of :mod:`houbolt_tables.interp`,
-:mod:`houbolt_tables.transform` and :mod:`houbolt_tables.steady`, which remain
+arithmetic is that of :mod:`houbolt_tables.lookup.interp`,
+:mod:`houbolt_tables.lookup.strip.transform` and :mod:`houbolt_tables.kernels.steady`, which remain
 the reference (the tests hold the two to 1e-13); the point loop runs on all
 cores (``prange``).
 
@@ -28,7 +28,7 @@ _MAX_ORDER = 8
 @numba.njit(cache=True, inline="always")
 def _stencil(coord, start, step, size, order, weights):
     """First node of ``coord``'s centred stencil; its Lagrange weights into ``weights``
-    (as :func:`houbolt_tables.interp.stencil`)."""
+    (as :func:`houbolt_tables.lookup.interp.stencil`)."""
     q = (coord - start) / step
     first = min(max(math.floor(q) - (order // 2 - 1), 0), size - order)
     t = q - first
@@ -51,7 +51,7 @@ def _stencil(coord, start, step, size, order, weights):
 
 @numba.njit(cache=True, inline="always")
 def _antiderivative(x, y, beta2):
-    """As :func:`houbolt_tables.steady._antiderivative`."""
+    """As :func:`houbolt_tables.kernels.steady._antiderivative`."""
     r = math.sqrt(x * x + beta2 * y * y)
     ax = abs(x)
     if x < 0:
@@ -61,7 +61,7 @@ def _antiderivative(x, y, beta2):
 
 @numba.njit(cache=True, inline="always")
 def _strip_average(x, n, beta2):
-    """As :func:`houbolt_tables.steady.strip_average` (steady kernel, closed form)."""
+    """As :func:`houbolt_tables.kernels.steady.strip_average` (steady kernel, closed form)."""
     if n == 0:
         return 2.0 * _antiderivative(x, 0.5, beta2)
     a, b = n - 0.5, n + 0.5
@@ -77,7 +77,7 @@ def _strip_average(x, n, beta2):
 
 @numba.njit(cache=True, inline="always")
 def _steady_wake(n):
-    """As :func:`houbolt_tables.steady.steady_wake`."""
+    """As :func:`houbolt_tables.kernels.steady.steady_wake`."""
     if n == 0:
         return -2.0 / math.pi
     return (1.0 / (n - 0.5) - 1.0 / (n + 0.5)) / (2.0 * math.pi)
@@ -85,13 +85,13 @@ def _steady_wake(n):
 
 @numba.njit(cache=True, inline="always")
 def _phase(x, n, kappa, mach, beta2):
-    """As :func:`houbolt_tables.transform.acoustic_phase`."""
+    """As :func:`houbolt_tables.lookup.strip.transform.acoustic_phase`."""
     return kappa * mach * (mach * x - math.sqrt(x * x + beta2 * n * n)) / beta2
 
 
 @numba.njit(cache=True, inline="always")
 def _wake_weight(x, n, handover, power):
-    """As :func:`houbolt_tables.transform.wake_weight`."""
+    """As :func:`houbolt_tables.lookup.strip.transform.wake_weight`."""
     if x <= 0:
         return 0.0
     if n == 0:

@@ -1,7 +1,7 @@
 """The file format of the two-dimensional (Possio) kernel table: one definition
 for the writer and the reader.
 
-The table holds :mod:`houbolt_tables.transform2d`'s ``T2`` of
+The table holds :mod:`houbolt_tables.lookup.airfoil.transform`'s ``T2`` of
 ``P(q, M) = X F2D`` on uniform nodes of ``u = log|q|`` (each side of the load)
 and of the Mach coordinate ``s = sqrt(atanh M)``, which starts at M = 0: the
 Possio kernel carries ``M^2 log M`` terms there, smooth in s (``s^4 log s``)
@@ -22,7 +22,7 @@ root attributes
     kernel), ``domain`` (JSON: |q| and mach bounds), ``q_min`` (below it the
     node value at ``q_min`` is used: ``T2`` is constant there to within the
     stored ``interpolation_error["below_q_min"]``), ``data_sha256``,
-    ``attrs_sha256`` -- stored and checked as in :mod:`houbolt_tables.schema`.
+    ``attrs_sha256`` -- stored and checked as in :mod:`houbolt_tables.lookup.strip.layout`.
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from houbolt_tables.schema import (
+from houbolt_tables.lookup.container import (
     ATTRS_DIGEST,
     STORAGE,
     array_digest,

@@ -33,11 +33,13 @@ import joblib
 import numpy as np
 from tqdm.auto import tqdm
 
-from houbolt_tables import __version__, schema, transform
-from houbolt_tables.table import KernelTable
-from tablegen.kernel import kbar, kbar_row, wake_constant
-from tablegen.spec import JsonSpec, TableSpec
-from tablegen.spec2d import AirfoilTableSpec
+from houbolt_tables._version import __version__
+from houbolt_tables.lookup.container import array_digest
+from houbolt_tables.lookup.strip import layout, transform
+from houbolt_tables.lookup.strip.table import KernelTable
+from tablegen.airfoil.spec import AirfoilTableSpec
+from tablegen.strip.kernel import kbar, kbar_row, wake_constant
+from tablegen.strip.spec import JsonSpec, TableSpec
 
 log = logging.getLogger(__name__)
 
@@ -159,7 +161,7 @@ def _save_atomic(path: Path, array: np.ndarray) -> None:
     without a valid checksum file counts as missing)."""
     for target, write in (
         (path, lambda f: np.save(f, array)),
-        (_digest_path(path), lambda f: f.write(schema.array_digest(array).encode())),
+        (_digest_path(path), lambda f: f.write(array_digest(array).encode())),
     ):
         tmp = target.with_name(target.name + ".tmp")
         with open(tmp, "wb") as f:
@@ -181,7 +183,7 @@ def _load_chunk(path: Path, shape: tuple[int, ...]) -> np.ndarray | None:
         digest = _digest_path(path).read_text()
     except (OSError, ValueError, EOFError):
         return None
-    if array.shape != shape or array.dtype != complex or schema.array_digest(array) != digest:
+    if array.shape != shape or array.dtype != complex or array_digest(array) != digest:
         return None
     return array
 
@@ -319,7 +321,7 @@ def generate(
         bridge[:, :pad] = np.conj(bridge[:, 2 * pad : pad : -1])
         contents = _assemble(spec, values, bridge, progress)
         log.info("%s: writing", path)
-        write_atomic(path, schema.write, contents)
+        write_atomic(path, layout.write, contents)
     except KeyboardInterrupt as exc:
         raise BuildInterrupted(parts, kept, total) from exc
     for chunk in parts.iterdir():
@@ -331,7 +333,7 @@ def generate(
 
 def _assemble(
     spec: TableSpec, values: np.ndarray, bridge: np.ndarray, progress: bool = False
-) -> schema.TableContents:
+) -> layout.TableContents:
     """File contents from the chunk values, with the measured interpolation error."""
     wake = wake_constant(spec.n[:, None], np.abs(spec.kappa_wake)[None, :])  # even in kappa
     attrs = {
@@ -354,7 +356,7 @@ def _assemble(
         "kappa0": spec.kappa0,
         "kappa1": spec.kappa1,
     }
-    contents = schema.TableContents(
+    contents = layout.TableContents(
         n=spec.n.astype(np.int32),
         u=spec.u,
         tau=spec.tau,
@@ -404,7 +406,7 @@ def in_blocks(
 ) -> np.ndarray:
     """``direct(*points)``, ``_CHECK_BLOCK`` points at a time, each block counted on ``bar``.
 
-    The direct kernels (:func:`tablegen.kernel.kbar`, :func:`tablegen.kernel2d.kbar2d`)
+    The direct kernels (:func:`tablegen.kernel.kbar`, :func:`tablegen.airfoil.kernel.kbar2d`)
     run one quadrature per distinct (n, kappa, M) or (kappa, M), and random points
     never share one: the blocks change no value, nor the error stored in the file.
     """

@@ -1,7 +1,7 @@
 """The tabulated quantity of the two-dimensional (Possio) kernel table.
 
 The 2-D kernel scales exactly: ``X F2D(X; kappa, M) = P(q, M)`` with
-``q = kappa X`` (:mod:`houbolt_tables.kernel2d`), so one table over (q, M)
+``q = kappa X`` (:mod:`houbolt_tables.kernels.airfoil`), so one table over (q, M)
 serves every frequency and length unit. Far downstream ``P`` is dominated by
 the wake term ``-(q/2) e^{-iq}`` (the same for every M); beyond it, on either
 side, ``P`` is an acoustic phase ``e^{i phi}`` times an amplitude falling like

@@ -30,8 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from houbolt_tables.geometry import BoxGrid
-from houbolt_tables.symmetry import Symmetry
+from houbolt_tables.surfaces.grid import BoxGrid
+from houbolt_tables.surfaces.symmetry import Symmetry
 
 __all__ = ["Modes", "generalized_forces", "rigid_modes"]
 

@@ -27,7 +27,7 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
-from houbolt_tables.schema import TableFormatError
+from houbolt_tables.lookup.container import TableFormatError
 
 __all__ = ["MANIFEST", "check", "file_sha256", "manifest_entry"]
 

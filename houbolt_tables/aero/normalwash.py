@@ -26,11 +26,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 from houbolt_tables import _validate
-from houbolt_tables.geometry import BoxGrid
-from houbolt_tables.guidance import recommend_grid
-from houbolt_tables.kernel2d import singular_part
-from houbolt_tables.steady import steady_kbar
-from houbolt_tables.table import KernelTable, domain_slack
+from houbolt_tables.aero.guidance import recommend_grid
+from houbolt_tables.kernels.airfoil import singular_part
+from houbolt_tables.kernels.steady import steady_kbar
+from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
+from houbolt_tables.lookup.strip.table import KernelTable, domain_slack
+from houbolt_tables.surfaces.grid import BoxGrid
 
 __all__ = ["normalwash_matrix"]
 
@@ -231,7 +232,7 @@ def _check_airfoil_domain(
     """The 2-D table's domain, for the (M, k) that use it (M > 0 and k > 0)."""
     if not (np.any(ks > 0) and np.any(machs > 0)):
         return  # the closed form (eq 67) alone: exact, for any k and M
-    dom = table.table2d.domain
+    dom = _airfoil_table(table).domain
     _check_mach(machs[machs > 0], dom["mach"], "the 2-D table")
     xd, xl = grid.downwash_points[:, 0], grid.load_points[:, 0]
     reach = max(abs(xd.max() - xl.min()), abs(xd.min() - xl.max()))
@@ -362,6 +363,17 @@ def _sequence(name: str, value: object) -> NDArray:
     return arr
 
 
+def _airfoil_table(table: KernelTable) -> AirfoilKernelTable:
+    """The 2-D table paired with ``table``, which airfoil grids at M > 0 need."""
+    if table.airfoil is None:
+        raise ValueError(
+            f"an airfoil grid at M > 0 needs a 2-D (Possio) table, and none is paired with "
+            f"{table.source}: open it with load_table(path, airfoil=...) (the shipped one: "
+            "airfoil=houbolt_tables.load_airfoil_table())"
+        )
+    return table.airfoil
+
+
 def _airfoil_matrices(
     grid: BoxGrid, table: KernelTable, machs: NDArray, kappas: NDArray
 ) -> NDArray[np.complex128]:
@@ -374,6 +386,6 @@ def _airfoil_matrices(
         for b, kappa in enumerate(kappas):
             # Steady or incompressible: the closed form is the whole kernel.
             exact = kappa == 0 or m == 0
-            f = singular_part(xs, kappa, m) if exact else table.table2d.kbar2d(xs, kappa, m)
+            f = singular_part(xs, kappa, m) if exact else _airfoil_table(table).kbar2d(xs, kappa, m)
             out[a, b] = f[index.reshape(x.shape)] * weight
     return out

@@ -1,100 +1,22 @@
-"""Opening a kernel table and looking the kernel up in it."""
+"""The strip-averaged kernel table: looking the kernel up."""
 
 from __future__ import annotations
 
 import json
-from importlib import resources
+import warnings
 from pathlib import Path
 from typing import NoReturn
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from houbolt_tables import _validate, integrity, interp, schema, transform
-from houbolt_tables.schema import TableFormatError
+from houbolt_tables import _validate
+from houbolt_tables.lookup import interp
+from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
+from houbolt_tables.lookup.container import TableFormatError
+from houbolt_tables.lookup.strip import layout, transform
 
-DEFAULT_TABLE = "houbolt-kbar-1.2.0.h5"
-
-__all__ = ["DEFAULT_TABLE", "KernelTable", "TableFormatError", "TableNotFoundError", "load_table"]
-
-
-class TableNotFoundError(FileNotFoundError):
-    """No table file where one was asked for or expected."""
-
-
-def _shipped_directories() -> list[Path]:
-    """Where the shipped tables live: inside an installed wheel, or the
-    ``tables/`` folder of a source checkout (editable installs included)."""
-    places = [Path(str(resources.files("houbolt_tables") / "_tables"))]
-    places.append(Path(__file__).resolve().parent.parent / "tables")
-    return places
-
-
-def default_table_path() -> Path:
-    """Path of the shipped default table.
-
-    Raises
-    ------
-    TableNotFoundError
-        If neither an installed package nor the source checkout has it.
-    """
-    for folder in _shipped_directories():
-        if (folder / DEFAULT_TABLE).is_file():
-            return folder / DEFAULT_TABLE
-    searched = ", ".join(str(p) for p in _shipped_directories())
-    raise TableNotFoundError(
-        f"the default table {DEFAULT_TABLE} is not installed (searched {searched}); "
-        "build it with `make tables` or pass a path"
-    )
-
-
-def load_table(path: str | Path | None = None, *, verify: bool = True) -> KernelTable:
-    """Open a kernel table.
-
-    The tabulated values are read from the file as lookups need them (the strip
-    offsets 0 .. the largest one asked for), so opening is quick and a table costs
-    the memory of the strips it is used for.
-
-    Parameters
-    ----------
-    path : str or Path, optional
-        A table file; by default the shipped default table.
-    verify : bool
-        Compare the file with its entry in the manifest beside it (size and
-        SHA-256), if it has one. Independently of ``verify``, every array is
-        checked against the checksum the file stores for it: the small ones at
-        every load, the large ones on the first load of each file version
-        (:mod:`houbolt_tables.integrity` keeps the verdict), and HDF5 checks
-        every chunk as it is read.
-
-    Returns
-    -------
-    KernelTable
-
-    Raises
-    ------
-    TableNotFoundError
-        If the file does not exist.
-    TableFormatError
-        If it is damaged, foreign, or of another format major version.
-    """
-    path = checked_path(default_table_path() if path is None else Path(path))
-    contents = schema.read(path, data=False)
-    integrity.check(path, schema.check_data, verify=verify)
-    return KernelTable(contents, source=path)
-
-
-def checked_path(path: Path) -> Path:
-    """``path``, which must be a file.
-
-    Raises
-    ------
-    TableNotFoundError
-        If there is no file at ``path``.
-    """
-    if not path.is_file():
-        raise TableNotFoundError(f"{path}: no such table file")
-    return path
+__all__ = ["KernelTable"]
 
 
 class KernelTable:
@@ -102,18 +24,26 @@ class KernelTable:
 
     Parameters
     ----------
-    contents : schema.TableContents
+    contents : layout.TableContents
         The table's arrays and attributes (from :func:`load_table`). Contents
-        read without their values (``schema.read(path, data=False)``) get them
+        read without their values (``layout.read(path, data=False)``) get them
         from ``source`` as lookups need them.
     source : Path, optional
         The file it came from, for messages.
+    airfoil : AirfoilKernelTable, optional
+        The 2-D table paired with it (:attr:`airfoil`).
     """
 
-    def __init__(self, contents: schema.TableContents, source: Path | None = None) -> None:
+    def __init__(
+        self,
+        contents: layout.TableContents,
+        source: Path | None = None,
+        *,
+        airfoil: AirfoilKernelTable | None = None,
+    ) -> None:
         self._c = contents
         self.source = source
-        self._table2d = None
+        self._airfoil = airfoil
         if contents.values is None and source is None:
             raise ValueError("contents without values need the source file to read them from")
         # Unread strips cost no memory: the operating system maps pages of an empty
@@ -188,26 +118,26 @@ class KernelTable:
         )
 
     @property
-    def table2d(self):
-        """The 2-D (infinite-span, Possio) kernel table that goes with this one, for
-        :class:`houbolt_tables.Airfoil` grids: the shipped 2-D table beside this
-        file, else the installed one (loaded on first use).
+    def airfoil(self) -> AirfoilKernelTable | None:
+        """The 2-D (infinite-span, Possio) kernel table paired with this one for
+        :class:`houbolt_tables.Airfoil` grids (see :func:`houbolt_tables.load_table`),
+        or None."""
+        return self._airfoil
 
-        Returns
-        -------
-        houbolt_tables.table2d.AirfoilKernelTable
-
-        Raises
-        ------
-        TableNotFoundError
-            If there is none (build it with ``make tables``).
-        """
-        if self._table2d is None:
-            from houbolt_tables.table2d import default_airfoil_table_path, load_airfoil_table
-
-            beside = self.source.parent if self.source is not None else None
-            self._table2d = load_airfoil_table(default_airfoil_table_path(beside))
-        return self._table2d
+    @property
+    def table2d(self) -> AirfoilKernelTable:
+        """Deprecated: :attr:`airfoil` (which may be None; this raises then)."""
+        warnings.warn(
+            "KernelTable.table2d is deprecated: use KernelTable.airfoil",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        if self._airfoil is None:
+            raise ValueError(
+                f"{self.source}: no 2-D table is paired with this table: open it with "
+                "load_table(path, airfoil=...)"
+            )
+        return self._airfoil
 
     @property
     def version(self) -> str:
@@ -229,18 +159,18 @@ class KernelTable:
         """The values, with the strip offsets 0 .. ``top`` - 1 read from the file."""
         if top > self._strips_read:
             first = self._strips_read
-            schema.read_values(self.source, self._values[:, first:top], first)
+            layout.read_values(self.source, self._values[:, first:top], first)
             self._strips_read = top
         return self._values
 
     def _bridge_values(self) -> NDArray[np.complex64]:
         """The bridge, read from the file on first use."""
         if self._bridge is None:
-            self._bridge = schema.read_bridge(self.source, self._c.bridge_shape)
+            self._bridge = layout.read_bridge(self.source, self._c.bridge_shape)
         return self._bridge
 
     def _refuse(self, x: NDArray, n: NDArray, kappa: NDArray, mach: NDArray) -> NoReturn:
-        """Raise the ValueError that says why points failed :func:`_lookup.scan`."""
+        """Raise the ValueError that says why points failed :func:`compiled.scan`."""
         _validate.real_array("x", x)
         kappa, mach = _validate.frequencies(kappa), _validate.machs(mach)
         x = _validate.offsets(x, n)
@@ -276,7 +206,7 @@ class KernelTable:
             For invalid arguments, or arguments outside :attr:`domain`
             (|x|, |n|, kappa, mach), which are never extrapolated.
         """
-        from houbolt_tables import _lookup  # numba: loaded (and compiled) on first use
+        from houbolt_tables.lookup import compiled  # numba: loaded on first use
 
         x, n, kappa, mach = (
             _validate.real_array("x", x, finite=False),
@@ -287,7 +217,7 @@ class KernelTable:
         x, n, kappa, mach = np.broadcast_arrays(x, n, kappa, mach)
         shape = x.shape
         x, n, kappa, mach = (np.ascontiguousarray(a).ravel() for a in (x, n, kappa, mach))
-        valid, top, near_any = _lookup.scan(x, n, kappa, mach, self._bounds)
+        valid, top, near_any = compiled.scan(x, n, kappa, mach, self._bounds)
         if not valid:
             self._refuse(x, n, kappa, mach)
         # Only the strips and the bridge these points need are read from the file.
@@ -299,7 +229,7 @@ class KernelTable:
         # Many points at one (kappa, M), as in a matrix: interpolate the table to that
         # (kappa, M) once, then along X per point.
         near = (np.abs(x) < self._compiled_params[2]) & (n > 0)
-        tau = schema.kappa_coordinate(kappa[:1], self._c.kappa0, self._c.kappa1)
+        tau = layout.kappa_coordinate(kappa[:1], self._c.kappa0, self._c.kappa1)
         plane = (tau, *self._plane(values[:, : top + 1], bridge, tau, mach[:1]))
         out = np.empty(x.shape, dtype=complex)
         # In blocks, so that the stencils' temporaries stay small for any number of points.
@@ -311,14 +241,14 @@ class KernelTable:
         return out.reshape(shape)
 
     def _compiled(self, x, n, kappa, mach, values, bridge) -> NDArray[np.complex128]:
-        """Checked points looked up by the compiled loop (:mod:`houbolt_tables._lookup`)."""
-        from houbolt_tables import _lookup
+        """Checked points looked up by the compiled loop (:mod:`houbolt_tables.lookup.compiled`)."""
+        from houbolt_tables.lookup import compiled
 
         axes = self._compiled_axes
         out = np.empty(x.shape, dtype=complex)
         if len(x) > _SORT_ABOVE:
             # In table order, the stencils of neighbouring points share cache lines.
-            tau = schema.kappa_coordinate(kappa, self._c.kappa0, self._c.kappa1)
+            tau = layout.kappa_coordinate(kappa, self._c.kappa0, self._c.kappa1)
             key = ((x > 0) * len(self._c.n) + n) * len(self._c.tau) + (tau - axes[1, 0]) / axes[
                 1, 1
             ]
@@ -330,7 +260,7 @@ class KernelTable:
         bridge = np.zeros((1, 1, 1, 1), np.complex64) if bridge is None else bridge
         result = out if order is None else np.empty_like(out)
         orders, params = self._compiled_orders, self._compiled_params
-        _lookup.lookup(*points, values, bridge, wake, axes, orders, params, result)
+        compiled.lookup(*points, values, bridge, wake, axes, orders, params, result)
         if order is not None:
             out[order] = result
         return out
@@ -341,11 +271,11 @@ class KernelTable:
         (kappa, M) shared by all points, in those instead."""
         c = self._c
         if plane is None:
-            tau = schema.kappa_coordinate(kappa, c.kappa0, c.kappa1)
+            tau = layout.kappa_coordinate(kappa, c.kappa0, c.kappa1)
             kappa_stencils = [
                 interp.stencil(tau, *self._axes["tau"], self._order["tau"]),
                 interp.stencil(
-                    schema.mach_coordinate(mach), *self._axes["sigma"], self._order["sigma"]
+                    layout.mach_coordinate(mach), *self._axes["sigma"], self._order["sigma"]
                 ),
             ]
         else:
@@ -386,7 +316,7 @@ class KernelTable:
         (j, wt), (k, ws) = (
             interp.stencil(tau, *self._axes["tau"], self._order["tau"]),
             interp.stencil(
-                schema.mach_coordinate(mach), *self._axes["sigma"], self._order["sigma"]
+                layout.mach_coordinate(mach), *self._axes["sigma"], self._order["sigma"]
             ),
         )
         rows, cols = slice(j[0], j[0] + len(wt[0])), slice(k[0], k[0] + len(ws[0]))

@@ -15,11 +15,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from houbolt_tables import _validate
-from houbolt_tables.geometry import BoxGrid
-from houbolt_tables.matrix import normalwash_matrix
-from houbolt_tables.modes import Modes, generalized_forces
-from houbolt_tables.symmetry import Symmetry
-from houbolt_tables.table import KernelTable
+from houbolt_tables.aero.modes import Modes, generalized_forces
+from houbolt_tables.aero.normalwash import normalwash_matrix
+from houbolt_tables.lookup.strip.table import KernelTable
+from houbolt_tables.surfaces.grid import BoxGrid
+from houbolt_tables.surfaces.symmetry import Symmetry
 
 __all__ = ["AeroMatrix", "lift_coefficient", "moment_coefficient", "solve", "span_loading"]
 
@@ -159,7 +159,7 @@ class AeroMatrix:
 
         Column j holds the work done through every mode by the pressure of
         mode j's motion: ``Q_ij = sum_boxes Z_i dCp_j area``
-        (:func:`houbolt_tables.modes.generalized_forces`).
+        (:func:`houbolt_tables.aero.modes.generalized_forces`).
 
         Raises
         ------

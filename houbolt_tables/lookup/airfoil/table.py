@@ -1,4 +1,4 @@
-"""Opening the two-dimensional (Possio) kernel table and looking the kernel up in it."""
+"""The two-dimensional (Possio) kernel table: looking the kernel up."""
 
 from __future__ import annotations
 
@@ -8,61 +8,13 @@ from pathlib import Path
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from houbolt_tables import _validate, integrity, interp, schema2d, transform2d
-from houbolt_tables.kernel2d import singular_part
-from houbolt_tables.schema import TableFormatError
-from houbolt_tables.table import TableNotFoundError, _shipped_directories, checked_path
+from houbolt_tables import _validate
+from houbolt_tables.kernels.airfoil import singular_part
+from houbolt_tables.lookup import interp
+from houbolt_tables.lookup.airfoil import layout, transform
+from houbolt_tables.lookup.container import TableFormatError
 
-DEFAULT_TABLE_2D = "houbolt-kbar2d-1.0.0.h5"
-
-__all__ = ["DEFAULT_TABLE_2D", "AirfoilKernelTable", "load_airfoil_table"]
-
-
-def default_airfoil_table_path(beside: Path | None = None) -> Path:
-    """The shipped 2-D table: in the folder ``beside`` (that of a 3-D table) if it
-    is there, else where the shipped tables live.
-
-    Raises
-    ------
-    TableNotFoundError
-        If no copy is found.
-    """
-    folders = ([beside] if beside is not None else []) + _shipped_directories()
-    for folder in folders:
-        if (folder / DEFAULT_TABLE_2D).is_file():
-            return folder / DEFAULT_TABLE_2D
-    searched = ", ".join(str(p) for p in folders)
-    raise TableNotFoundError(
-        f"the 2-D kernel table {DEFAULT_TABLE_2D} is not installed (searched {searched}); "
-        "build it with `make tables` or pass a path"
-    )
-
-
-def load_airfoil_table(
-    path: str | Path | None = None, *, verify: bool = True
-) -> AirfoilKernelTable:
-    """Open a 2-D (infinite-span, Possio) kernel table.
-
-    Parameters
-    ----------
-    path : str or Path, optional
-        A table file; by default the shipped one.
-    verify : bool
-        Compare the file with its entry in the manifest beside it (size and
-        SHA-256), if it has one; every array is checked against its stored
-        checksum in any case.
-
-    Raises
-    ------
-    TableNotFoundError
-        If the file does not exist.
-    TableFormatError
-        If it is damaged, foreign, or of another format major version.
-    """
-    path = checked_path(default_airfoil_table_path() if path is None else Path(path))
-    contents = schema2d.read(path)  # every array, each checked against its checksum
-    integrity.check(path, None, verify=verify)
-    return AirfoilKernelTable(contents, source=path)
+__all__ = ["AirfoilKernelTable"]
 
 
 class AirfoilKernelTable:
@@ -70,13 +22,13 @@ class AirfoilKernelTable:
 
     Parameters
     ----------
-    contents : schema2d.AirfoilTableContents
+    contents : layout.AirfoilTableContents
         The table's arrays and attributes (from :func:`load_airfoil_table`).
     source : Path, optional
         The file it came from, for messages.
     """
 
-    def __init__(self, contents: schema2d.AirfoilTableContents, source: Path | None = None) -> None:
+    def __init__(self, contents: layout.AirfoilTableContents, source: Path | None = None) -> None:
         self._c = contents
         self.source = source
         scheme = json.loads(contents.attrs["interpolation"])
@@ -156,9 +108,9 @@ class AirfoilKernelTable:
             # Below q_min, T2 is constant to within the stored below_q_min error.
             u = np.log(np.maximum(np.abs(qt), self._q_min))
             stencils = [
-                interp.stencil(schema2d.mach_coordinate(mt), *self._axes["s"], self._order["s"]),
+                interp.stencil(layout.mach_coordinate(mt), *self._axes["s"], self._order["s"]),
                 interp.stencil(u, *self._axes["u"], self._order["u"]),
             ]
             t = interp.tensor(self._c.values, (qt > 0).astype(np.intp), stencils)
-            out[table] = transform2d.decode(t, qt, mt) / x[table]
+            out[table] = transform.decode(t, qt, mt) / x[table]
         return out.reshape(shape)

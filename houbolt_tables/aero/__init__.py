@@ -1,0 +1,2 @@
+"""The aerodynamics on a grid: the normalwash matrix, loads, modes and generalized
+forces, and Section VII's grid guidance."""

@@ -1,0 +1,1 @@
+"""The two-dimensional (Possio) kernel table: layout, tabulated quantity, lookup."""

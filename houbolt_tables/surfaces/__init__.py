@@ -1,0 +1,1 @@
+"""Lifting surfaces: planforms, their box grids (Scheme I), and symmetry."""

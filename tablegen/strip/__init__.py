@@ -1,0 +1,1 @@
+"""The strip-averaged kernel table: direct kernel, spec, build."""

@@ -17,7 +17,8 @@ same on any machine:
   (the generator's access pattern, which shares one quadrature per row);
 * assembly: ``normalwash_matrix`` of full-span rectangular and tapered swept
   wings, N = 100 to 6,400 boxes, at M = 0.5, k = 0.5, against panelaero's
-  ``VLM.calc_Ajj + DLM.calc_Ajj(quartic)`` (up to 1,600 boxes; 3,600 with
+  ``VLM.calc_Ajj + DLM.calc_Ajj(quartic)`` (through
+  ``houbolt_tables.interop.panelaero.normalwash_matrix``; up to 1,600 boxes; 3,600 with
   ``--full``: at 6,400 its DLM needs more than 24 GiB), with the peak memory of
   the assembly;
 * build: ``TableSpec.ci()`` with 2 workers, and with ``--full`` the default
@@ -185,11 +186,8 @@ def _assembly(table, panelaero_up_to: int) -> dict:
     full-span wings at M = 0.5, k = 0.5, N = 100 .. 6,400 boxes: our time (best of two),
     panelaero's (up to ``panelaero_up_to`` boxes), the ratio, and our peak memory in
     units of one N x N complex array beyond the result (target <= 4)."""
-    import copy
-
-    from panelaero import DLM, VLM
-
     from houbolt_tables import Planform, normalwash_matrix
+    from houbolt_tables.interop import panelaero
 
     out: dict = {}
     for name, (description, shape) in WINGS.items():
@@ -211,14 +209,9 @@ def _assembly(table, panelaero_up_to: int) -> dict:
                 "peak_memory_matrices": (peak - matrix_bytes) / matrix_bytes,
             }
             if boxes <= panelaero_up_to:
-                aerogrid = grid.panelaero_aerogrid()
-
-                def peer(aerogrid=aerogrid):
-                    return VLM.calc_Ajj(copy.deepcopy(aerogrid), 0.5)[0] + DLM.calc_Ajj(
-                        copy.deepcopy(aerogrid), 0.5, 2 * 0.5 / 1.0, "quartic"
-                    )
-
-                row["panelaero_seconds"] = _timed(peer)[0]
+                row["panelaero_seconds"] = _timed(
+                    panelaero.normalwash_matrix, grid, mach=0.5, k=0.5, ref_chord=1.0
+                )[0]
                 row["ratio"] = row["panelaero_seconds"] / seconds
             rows.append(row)
         out[name] = {"wing": description, "mach": 0.5, "k": 0.5, "sizes": rows}

@@ -50,7 +50,6 @@ Needs matplotlib and panelaero (the ``plot`` and ``dev`` extras).
 from __future__ import annotations
 
 import argparse
-import copy
 import datetime
 import os
 import platform
@@ -505,7 +504,7 @@ def airfoil_figure(
     """(a) pitch CL against Theodorsen as the box count grows; (b) |CL| against k at
     M > 0, Richardson over ``possio_boxes``, with the Possio reference; (c) the relative
     error against the reference, one grid and Richardson."""
-    from reference_possio import theodorsen_loads
+    from references.possio import theodorsen_loads
 
     start = time.perf_counter()
     fig, axes = plt.subplots(1, 3, figsize=(14, 4.8))
@@ -652,7 +651,7 @@ def steady_cla_figure(
     panelaero's VLM on the full-span S-strip grid; slender-wing and lifting-line limits.
     The chordwise sensitivity is measured by repeating the extrapolation with twice the
     chordwise boxes."""
-    from panelaero import VLM
+    from houbolt_tables.interop import panelaero
 
     start = time.perf_counter()
     rows = []
@@ -665,8 +664,8 @@ def steady_cla_figure(
         finer = float(richardson(*(_lift_slope(table, a, c2, m) for m in (s2 // 2, s2))))
         wing = Planform.rectangle(1.0, a / 2)
         grid = wing.grid(chordwise, s)  # full span: panelaero has no symmetry plane
-        vlm, _ = VLM.calc_Ajj(copy.deepcopy(grid.panelaero_aerogrid()), 0.0)
-        dcp = np.linalg.solve(vlm, -np.ones(grid.size))
+        vlm = panelaero.normalwash_matrix(grid, mach=0.0, k=0.0, ref_chord=1.0)
+        dcp = np.linalg.solve(vlm, -np.ones(grid.size)).real  # steady: real, held as complex
         theirs = float(grid.areas @ dcp / (2 * wing.area))
         rows.append(
             {
@@ -766,7 +765,7 @@ def oscillatory_figure(
     package and panelaero's VLM + DLM (quartic) on the same full-span grid of ``boxes``
     chordwise x ``boxes`` spanwise boxes per half, and this package's Richardson estimate
     from half grids of ``boxes`` and ``2 boxes`` per side (the discretization error)."""
-    from panelaero import DLM, VLM
+    from houbolt_tables.interop import panelaero
 
     start = time.perf_counter()
     axis = 0.5
@@ -782,15 +781,9 @@ def oscillatory_figure(
             for a, wk in zip(stack, w, strict=True)
         ]
     )
-    aerogrid = grid.panelaero_aerogrid()
-    steady = VLM.calc_Ajj(copy.deepcopy(aerogrid), mach)[0]
     theirs = []
     for k, wk in zip(ks, w, strict=True):
-        a = (
-            steady
-            if k == 0
-            else steady + DLM.calc_Ajj(copy.deepcopy(aerogrid), mach, 2 * k, "quartic")
-        )
+        a = panelaero.normalwash_matrix(grid, mach=mach, k=k, ref_chord=1.0)
         theirs.append(_coefficients(grid, np.linalg.solve(a, wk), area, axis))
     theirs = np.array(theirs)
     levels = []
@@ -908,9 +901,8 @@ def assembly_time_figure(
     """``normalwash_matrix`` of full-span rectangular and tapered swept wings at M = 0.5,
     k = 0.5 (bench/run.py's ``SIZES`` and ``WINGS``) and panelaero's VLM + DLM (quartic)
     on the same boxes, up to ``panelaero_up_to`` boxes."""
-    from panelaero import DLM, VLM
-
     from bench.run import SIZES, WINGS
+    from houbolt_tables.interop import panelaero
 
     start = time.perf_counter()
     sizes = SIZES if sizes is None else sizes
@@ -926,11 +918,8 @@ def assembly_time_figure(
                 ),
             }
             if boxes <= panelaero_up_to:
-                aerogrid = grid.panelaero_aerogrid()
                 t = time.perf_counter()
-                VLM.calc_Ajj(copy.deepcopy(aerogrid), 0.5)[0] + DLM.calc_Ajj(
-                    copy.deepcopy(aerogrid), 0.5, 2 * 0.5 / 1.0, "quartic"
-                )
+                panelaero.normalwash_matrix(grid, mach=0.5, k=0.5, ref_chord=1.0)
                 row["panelaero_seconds"] = time.perf_counter() - t
                 row["ratio"] = row["panelaero_seconds"] / row["seconds"]
             rows.append(row)
@@ -1012,7 +1001,7 @@ def lookup_timing(table: KernelTable, points: int = 1_000_000) -> dict:
 def doublet_lattice_strips(table: KernelTable, mach: float = 0.5) -> dict:
     """Entry-by-entry difference from panelaero's VLM + DLM (quartic) on a 4 x 16 full-span
     grid (AR 4), on the load strip and off it, at strip reduced frequencies 0.25 and 0.5."""
-    from panelaero import DLM, VLM
+    from houbolt_tables.interop import panelaero
 
     grid = Planform.rectangle(1.0, 2.0).grid(4, 8)
     lam = grid.strip_width
@@ -1020,10 +1009,7 @@ def doublet_lattice_strips(table: KernelTable, mach: float = 0.5) -> dict:
     out = {}
     for kappa in (0.25, 0.5):
         a = normalwash_matrix(grid, table, mach=mach, k=kappa / (2 * lam), ref_chord=1.0)
-        pa = grid.panelaero_aerogrid()
-        d = VLM.calc_Ajj(copy.deepcopy(pa), mach)[0] + DLM.calc_Ajj(
-            copy.deepcopy(pa), mach, kappa / lam, "quartic"
-        )
+        d = panelaero.normalwash_matrix(grid, mach=mach, k=kappa / (2 * lam), ref_chord=1.0)
         rel = np.abs(a - d) / np.abs(d)
         out[kappa] = {"same": float(rel[same].max()), "off": float(rel[~same].max())}
     return out

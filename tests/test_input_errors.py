@@ -4,14 +4,12 @@ warning; the remedies the messages state are checked to work."""
 
 from __future__ import annotations
 
-import copy
 import dataclasses
 import re
 import warnings
 
 import numpy as np
 import pytest
-from panelaero import VLM
 
 from houbolt_tables import (
     AeroMatrix,
@@ -29,6 +27,7 @@ from houbolt_tables import (
     solve,
     span_loading,
 )
+from houbolt_tables.interop import panelaero
 
 # The README's wing; its roll derivative at M = 0.5, k = 0.3 is the issue's example.
 README_WING = Planform.trapezoid(root_chord=1.0, tip_chord=0.4, semispan=2.0, sweep_le_deg=30.0)
@@ -322,7 +321,7 @@ def test_mach_above_the_table_errs_before_any_warning(table):
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         steady = normalwash_matrix(coarse, table, mach=0.95, k=0.0, ref_chord=1.0)
-    vlm, _ = VLM.calc_Ajj(copy.deepcopy(coarse.panelaero_aerogrid()), 0.95)
+    vlm = panelaero.normalwash_matrix(coarse, mach=0.95, k=0.0, ref_chord=1.0)
     assert np.abs(steady - vlm).max() <= 1e-10 * np.abs(vlm).max()
 
 

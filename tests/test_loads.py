@@ -3,12 +3,8 @@ converged AR = 2 value, factorization reuse, and the coefficients."""
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import pytest
-from panelaero import VLM
-from test_matrix import panelaero_grid
 
 from houbolt_tables import Planform, load_table
 from houbolt_tables.aero.loads import (
@@ -18,6 +14,7 @@ from houbolt_tables.aero.loads import (
     solve,
     span_loading,
 )
+from houbolt_tables.interop import panelaero
 
 # Lifting-surface lift slope of a flat rectangular wing of aspect ratio 2, per radian
 # (the issue's reference value, from converged lifting-surface solutions).
@@ -41,7 +38,7 @@ def test_steady_lift_slope_equals_vortex_lattice(table, aspect_ratio):
     wing = Planform.rectangle(1.0, aspect_ratio / 2)
     grid = wing.grid(6, 12)
     dcp = solve(grid, table, -np.ones(grid.size), mach=0.0, k=0.0, ref_chord=1.0)
-    vlm, _ = VLM.calc_Ajj(copy.deepcopy(panelaero_grid(grid)), 0.0)
+    vlm = panelaero.normalwash_matrix(grid, mach=0.0, k=0.0, ref_chord=1.0)
     dcp_vlm = np.linalg.solve(vlm, -np.ones(grid.size))
     ours, theirs = lift_coefficient(grid, dcp, 2 * wing.area), grid.areas @ dcp_vlm / wing.area / 2
     assert abs(ours - theirs) <= 1e-10 * abs(theirs)

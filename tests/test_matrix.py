@@ -8,15 +8,12 @@ spanwise, so oscillatory matrices agree off the load strip and differ on it by a
 
 from __future__ import annotations
 
-import copy
-
 import numpy as np
 import pytest
-from panelaero import DLM, VLM
 
 from houbolt_tables import load_table
 from houbolt_tables.aero.normalwash import normalwash_matrix
-from houbolt_tables.surfaces.grid import BoxGrid
+from houbolt_tables.interop import panelaero
 from houbolt_tables.surfaces.planform import Planform
 from tablegen.kernel import kbar
 
@@ -24,11 +21,6 @@ from tablegen.kernel import kbar
 @pytest.fixture(scope="module")
 def table():
     return load_table()
-
-
-def panelaero_grid(grid: BoxGrid) -> dict:
-    """panelaero's aerogrid of the grid (a fresh copy: panelaero rescales it in place)."""
-    return copy.deepcopy(grid.panelaero_aerogrid())
 
 
 # A tapered, swept wing: sheared boxes (Figure 13(c)) whose offsets do not repeat and
@@ -41,7 +33,7 @@ SWEPT = Planform.trapezoid(1.0, 0.4, 1.0, sweep_le_deg=30.0)
 def test_steady_equals_vortex_lattice(table, mach, wing):
     grid = wing.grid(4, 8)
     a = normalwash_matrix(grid, table, mach=mach, k=0.0, ref_chord=1.0)
-    vlm, _ = VLM.calc_Ajj(copy.deepcopy(panelaero_grid(grid)), mach)
+    vlm = panelaero.normalwash_matrix(grid, mach=mach, k=0.0, ref_chord=1.0)
     assert np.abs(a - vlm).max() <= 1e-10 * np.abs(vlm).max()
 
 
@@ -51,8 +43,7 @@ def test_oscillatory_against_doublet_lattice(table, kappa, wing):
     grid = wing.grid(4, 8)
     lam = grid.strip_width
     a = normalwash_matrix(grid, table, mach=0.5, k=kappa / (2 * lam), ref_chord=1.0)
-    pa = copy.deepcopy(panelaero_grid(grid))
-    dlm = VLM.calc_Ajj(copy.deepcopy(pa), 0.5)[0] + DLM.calc_Ajj(pa, 0.5, kappa / lam, "quartic")
+    dlm = panelaero.normalwash_matrix(grid, mach=0.5, k=kappa / (2 * lam), ref_chord=1.0)
     rel = np.abs(a - dlm) / np.abs(dlm)
     same = grid.strip[:, None] == grid.strip[None, :]
     assert rel[~same].max() <= 1e-3
@@ -69,8 +60,7 @@ def test_same_strip_difference_is_the_doublet_lattice(table, kappa):
     grid = Planform.rectangle(1.0, 2.0).grid(4, 8)
     lam = grid.strip_width
     a = normalwash_matrix(grid, table, mach=0.5, k=kappa / (2 * lam), ref_chord=1.0)
-    pa = copy.deepcopy(panelaero_grid(grid))
-    dlm = VLM.calc_Ajj(copy.deepcopy(pa), 0.5)[0] + DLM.calc_Ajj(pa, 0.5, kappa / lam, "quartic")
+    dlm = panelaero.normalwash_matrix(grid, mach=0.5, k=kappa / (2 * lam), ref_chord=1.0)
     same = grid.strip[:, None] == grid.strip[None, :]
     x = (grid.downwash_points[:, 0, None] - grid.load_points[None, :, 0]) / lam
     exact = 0.5 * kbar(x[same], 0, kappa, 0.5) * np.broadcast_to(grid.chords, x.shape)[same] / lam

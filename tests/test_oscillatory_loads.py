@@ -3,19 +3,18 @@ doublet lattice on the identical box layout, and their convergence under refinem
 
 Heave (Z = 1, up) and pitch (one radian nose up about the mid-chord) on full-span grids of
 8 x 8, 16 x 16 and 32 x 32 boxes per half span; CL per unit heave amplitude h/c and per
-radian of pitch, CM about the mid-chord. panelaero's matrix is VLM + DLM(quartic) with its
-reduced frequency omega/U per unit length (= 2k/c), as in tests/test_matrix.py.
+radian of pitch, CM about the mid-chord. panelaero's matrix is VLM + DLM(quartic)
+(:func:`houbolt_tables.interop.panelaero.normalwash_matrix`), as in tests/test_matrix.py.
 """
 
 from __future__ import annotations
 
-import copy
+import dataclasses
 import itertools
 import math
 
 import numpy as np
 import pytest
-from panelaero import DLM, VLM
 
 from houbolt_tables import (
     BoxGrid,
@@ -27,6 +26,7 @@ from houbolt_tables import (
     rigid_modes,
     solve,
 )
+from houbolt_tables.interop import panelaero
 
 MACH, K, CHORD = 0.5, 0.5, 1.0
 AXIS = 0.5 * CHORD  # pitch and moment axis: the mid-chord
@@ -51,8 +51,9 @@ def difference_cover(count: int) -> np.ndarray:
     return np.array(sorted(marks))
 
 
-def panelaero_matrix(grid: BoxGrid, mach: float, omega_over_u: float) -> np.ndarray:
-    """panelaero's VLM + DLM(quartic) normalwash matrix of a rectangular grid.
+def panelaero_matrix(grid: BoxGrid, mach: float, k: float) -> np.ndarray:
+    """panelaero's VLM + DLM(quartic) normalwash matrix of a rectangular grid (``k`` on
+    ``CHORD``).
 
     Computed on a difference cover of the strips and spread over all strip pairs: on a
     planar grid whose strips all have the same boxes, every entry depends only on the
@@ -66,14 +67,9 @@ def panelaero_matrix(grid: BoxGrid, mach: float, omega_over_u: float) -> np.ndar
     per_strip = grid.size // count
     marks = difference_cover(count)
     keep = np.isin(strips, marks)
-    full = grid.panelaero_aerogrid()
-    sub = {
-        key: value[keep] if isinstance(value, np.ndarray) else value for key, value in full.items()
-    }
-    sub["n"] = int(keep.sum())
-    a = VLM.calc_Ajj(copy.deepcopy(sub), mach)[0]
-    if omega_over_u > 0:
-        a = a + DLM.calc_Ajj(copy.deepcopy(sub), mach, omega_over_u, "quartic")
+    fields = ("load_points", "downwash_points", "areas", "chords", "strip")
+    cover = dataclasses.replace(grid, **{name: getattr(grid, name)[keep] for name in fields})
+    a = panelaero.normalwash_matrix(cover, mach=mach, k=k, ref_chord=CHORD)
     blocks = a.reshape(len(marks), per_strip, len(marks), per_strip)
     # For each strip offset, one pair of covered strips (receiving, loaded) that has it.
     receiving = np.full(2 * count - 1, -1)
@@ -110,20 +106,17 @@ def results(table):
         grid = WING.grid(n, n)
         w = rigid_modes(grid, x_axis=AXIS).downwash(K, CHORD)
         ours = solve(grid, table, w, mach=MACH, k=K, ref_chord=CHORD)
-        theirs = np.linalg.solve(panelaero_matrix(grid, MACH, 2 * K / CHORD), w)
+        theirs = np.linalg.solve(panelaero_matrix(grid, MACH, K), w)
         out[n] = coefficients(grid, ours), coefficients(grid, theirs)
     return out
 
 
 def test_panelaero_matrix_from_a_difference_cover():
     grid = WING.grid(8, 8)  # 16 strips, 7 of them in the cover
-    pa = grid.panelaero_aerogrid()
-    direct = VLM.calc_Ajj(copy.deepcopy(pa), MACH)[0] + DLM.calc_Ajj(
-        copy.deepcopy(pa), MACH, 2 * K / CHORD, "quartic"
-    )
+    direct = panelaero.normalwash_matrix(grid, mach=MACH, k=K, ref_chord=CHORD)
     # Measured bitwise equal (the strip centres are multiples of the strip width, so the
     # relative coordinates round alike); the tolerance allows for round-off all the same.
-    np.testing.assert_allclose(panelaero_matrix(grid, MACH, 2 * K / CHORD), direct, rtol=1e-13)
+    np.testing.assert_allclose(panelaero_matrix(grid, MACH, K), direct, rtol=1e-13)
 
 
 @pytest.mark.parametrize("n", BOXES)
@@ -179,7 +172,5 @@ def test_zero_frequency_limit(table):
     # Measured 5.3e-4 at k = 1e-3 (5.3e-5 at 1e-4: first order in k).
     assert small[0, 0] / (-2j * ks[1]) == pytest.approx(vlm[0, 1], rel=1e-3)
     # And the table path meets panelaero's doublet lattice there (measured 1.6e-6).
-    dlm = np.linalg.solve(
-        panelaero_matrix(grid, MACH, 2 * ks[1] / CHORD), modes.downwash(ks[1], CHORD)
-    )
+    dlm = np.linalg.solve(panelaero_matrix(grid, MACH, ks[1]), modes.downwash(ks[1], CHORD))
     np.testing.assert_allclose(small, coefficients(grid, dlm), rtol=1e-5)

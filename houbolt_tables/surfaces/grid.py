@@ -182,25 +182,25 @@ class BoxGrid:
         return len(self.areas)
 
     def panelaero_aerogrid(self) -> dict:
-        """This planar grid as DLR panelaero's ``aerogrid`` dict, to compare with its
-        vortex and doublet lattices: the same load, downwash and vortex points.
+        """Deprecated alias of :func:`houbolt_tables.interop.panelaero.aerogrid` (one
+        tool's dict layout belongs at the package's edge, not on the data model).
 
-        panelaero rescales its input in place: pass it a ``copy.deepcopy``.
+        .. deprecated:: 0.1.0
+            Use ``houbolt_tables.interop.panelaero.aerogrid(grid)``.
         """
-        n, half = self.size, 0.5 * self.strip_width
-        z = np.zeros(n)
-        (xl, yl), (xd, yd) = self.load_points.T, self.downwash_points.T
-        return {
-            "offset_j": np.column_stack([xd, yd, z]),
-            "offset_l": np.column_stack([xl, yl, z]),
-            "offset_k": np.column_stack([xl, yl, z]),
-            "offset_P1": np.column_stack([xl, yl - half, z]),
-            "offset_P3": np.column_stack([xl, yl + half, z]),
-            "N": np.tile([0.0, 0.0, 1.0], (n, 1)),
-            "A": self.areas.copy(),
-            "l": self.chords.copy(),
-            "n": n,
-        }
+        # Imported on call: the interop module imports this one (a cycle otherwise), and
+        # this alias is the file's only use of warnings (both go when the alias does).
+        import warnings
+
+        from houbolt_tables.interop.panelaero import aerogrid
+
+        warnings.warn(
+            "BoxGrid.panelaero_aerogrid() is deprecated: use "
+            "houbolt_tables.interop.panelaero.aerogrid(grid)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return aerogrid(self)
 
     def translated(self, dx: float) -> BoxGrid:
         """The same grid moved downstream by ``dx`` (to place a tail behind a wing)."""

@@ -3,41 +3,22 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import json
 import logging
 import sys
 from pathlib import Path
 
-from houbolt_tables import AirfoilKernelTable, TableNotFoundError, load_airfoil_table, load_table
-from houbolt_tables.lookup.airfoil import layout as airfoil_layout
-from tablegen.airfoil import generate as generate2d
-from tablegen.airfoil.generate import generate_airfoil
-from tablegen.airfoil.kernel import kbar2d
-from tablegen.airfoil.spec import AirfoilTableSpec
+from houbolt_tables import TableNotFoundError, load_table
+from houbolt_tables.lookup.shipped import open_table
+from tablegen import kinds
+from tablegen.build import refuse_shipped_name
+from tablegen.jsonspec import JsonSpec
 from tablegen.shipped import build_shipped
-from tablegen.strip.generate import (
-    BuildInterrupted,
-    error_metric,
-    generate,
-    random_bridge_points,
-    random_points,
-    refuse_shipped_name,
-)
-from tablegen.strip.kernel import kbar
-from tablegen.strip.spec import TableSpec
+from tablegen.strip.generate import BuildInterrupted
 
 log = logging.getLogger("houbolt-tables")
 
-#: The specs whose tables ship in tables/ (``make tables`` rebuilds them).
-SHIPPED = (TableSpec.default, AirfoilTableSpec.default)
-
-_NAMED_SPECS = {
-    "default": TableSpec.default,
-    "ci": TableSpec.ci,
-    "airfoil": AirfoilTableSpec.default,
-    "airfoil-ci": AirfoilTableSpec.ci,
-}
+_NAMED_SPECS = kinds.named_specs()
 
 
 #: ``version`` of a JSON spec that gives none. The dataclass default is the shipped
@@ -46,13 +27,7 @@ _NAMED_SPECS = {
 #: table_version is) cannot collide with one, and says "not a release".
 CUSTOM_VERSION = "0.0.0"
 
-# Fields that only a 2-D spec has: a JSON spec with any of them is an AirfoilTableSpec.
-_AIRFOIL_ONLY = {f.name for f in dataclasses.fields(AirfoilTableSpec)} - {
-    f.name for f in dataclasses.fields(TableSpec)
-}
-
-
-def _spec(text: str) -> TableSpec | AirfoilTableSpec:
+def _spec(text: str) -> JsonSpec:
     """The named spec ``text``, or the spec in the JSON file ``text``.
 
     A JSON spec without ``name`` is named after the file (its stem), and one
@@ -60,7 +35,7 @@ def _spec(text: str) -> TableSpec | AirfoilTableSpec:
     the shipped table's name and version from the dataclass defaults.
     """
     if text in _NAMED_SPECS:
-        return _NAMED_SPECS[text]()
+        return _NAMED_SPECS[text][1]()
     path = Path(text)
     if not path.is_file():
         raise ValueError(
@@ -75,18 +50,11 @@ def _spec(text: str) -> TableSpec | AirfoilTableSpec:
         raise ValueError(
             f"--spec {path}: a spec is a JSON object of fields, got a {type(data).__name__}"
         )
-    kind = AirfoilTableSpec if set(data) & _AIRFOIL_ONLY else TableSpec
-    known = [f.name for f in dataclasses.fields(kind)]
-    unknown = sorted(set(data) - set(known))
-    if unknown:
-        raise ValueError(
-            f"--spec {path}: unknown {kind.__name__} fields {unknown}; "
-            f"the fields are {', '.join(known)}"
-        )
-    data.setdefault("name", path.stem)
-    data.setdefault("version", CUSTOM_VERSION)
     try:
-        return kind(**data)
+        kind = kinds.for_fields(set(data))
+        data.setdefault("name", path.stem)
+        data.setdefault("version", CUSTOM_VERSION)
+        return kind.spec(**data)
     except ValueError as exc:
         raise ValueError(f"--spec {path}: {exc}") from exc
 
@@ -116,7 +84,7 @@ def _positive(text: str) -> int:
     return value
 
 
-def _out_path(text: str, spec: TableSpec | AirfoilTableSpec) -> Path:
+def _out_path(text: str, spec: JsonSpec) -> Path:
     """``--out``, checked before any work: a file in an existing folder, not named
     like a shipped table unless ``spec`` is that table's."""
     out = Path(text)
@@ -133,16 +101,15 @@ def _out_path(text: str, spec: TableSpec | AirfoilTableSpec) -> Path:
     return out
 
 
-def _build(spec, path: Path, n_jobs: int, backend: str = "loky", client=None) -> Path:
-    if isinstance(spec, AirfoilTableSpec):  # local only: _cmd_generate refuses --scheduler
-        return generate_airfoil(spec, path, n_jobs=n_jobs)
-    return generate(spec, path, n_jobs=n_jobs, backend=backend, client=client)
+def _build(spec: JsonSpec, path: Path, n_jobs: int, backend: str = "loky", client=None) -> Path:
+    build = kinds.by_spec(spec).build
+    return build(spec, path, n_jobs=n_jobs, backend=backend, client=client)
 
 
 def _cmd_generate(args: argparse.Namespace) -> int:
     spec = _spec(args.spec)
     out = _out_path(args.out, spec)
-    if args.scheduler and isinstance(spec, AirfoilTableSpec):
+    if args.scheduler and not kinds.by_spec(spec).distributed:
         raise ValueError(
             f"--scheduler {args.scheduler}: the 2-D table takes seconds; build it locally "
             "(leave out --scheduler)"
@@ -166,31 +133,9 @@ def _cmd_generate(args: argparse.Namespace) -> int:
         return 130
 
 
-def _format_tag(path: str) -> str | None:
-    """The ``format`` attribute of the HDF5 file ``path``, or None if it cannot be read."""
-    import h5py
-
-    try:
-        with h5py.File(path, "r") as f:
-            tag = f.attrs.get("format")
-    # A damaged file makes h5py raise OSError, KeyError (a damaged object header),
-    # RuntimeError or others; the reader that opens it next names the damage.
-    except Exception:
-        return None
-    if isinstance(tag, bytes):
-        return tag.decode(errors="replace")  # a damaged tag is the reader's to name
-    return tag if isinstance(tag, str) else None
-
-
 def _open(path: str | None):
-    """The table at ``path`` (3-D or 2-D, by its format tag), or the shipped 3-D table."""
-    if (
-        path is not None
-        and Path(path).is_file()
-        and _format_tag(path) == airfoil_layout.FORMAT_NAME
-    ):
-        return load_airfoil_table(path)
-    return load_table(path)
+    """The table at ``path`` (of the kind its format tag names), or the shipped table."""
+    return load_table() if path is None else open_table(path)
 
 
 def _cmd_info(args: argparse.Namespace) -> int:
@@ -210,22 +155,9 @@ def _cmd_info(args: argparse.Namespace) -> int:
 
 def _cmd_verify(args: argparse.Namespace) -> int:
     table = _open(args.path)
-    stated = json.loads(table.attrs["interpolation_error"])
-    checks = []  # (what, worst error, stated error)
-    if isinstance(table, AirfoilKernelTable):
-        spec2d = AirfoilTableSpec.from_json(table.attrs["spec"])
-        points = generate2d.random_points(spec2d, args.samples, seed=args.seed)
-        error = generate2d.relative_error(table.kbar2d(*points), kbar2d(*points))
-        checks.append(("random points", float(error.max()), stated["max"]))
-    else:
-        spec = TableSpec.from_json(table.attrs["spec"])
-        points = random_points(spec, args.samples, seed=args.seed)
-        error = error_metric(table.kbar(*points), kbar(*points))
-        checks.append(("random points", float(error.max()), stated["max"]))
-        if "bridge_max" in stated:
-            points = random_bridge_points(spec, args.samples, seed=args.seed)
-            error = error_metric(table.kbar(*points), kbar(*points))
-            checks.append(("bridge points", float(error.max()), stated["bridge_max"]))
+    kind = kinds.by_format(table.attrs["format"])
+    spec = kind.spec.from_json(table.attrs["spec"])
+    checks = kind.checks(table, spec, args.samples, args.seed)
     report = "; ".join(
         f"worst error at {args.samples} {what} {worst:.3g} (stated {bound:.3g})"
         for what, worst, bound in checks
@@ -237,7 +169,7 @@ def _cmd_verify(args: argparse.Namespace) -> int:
 
 
 def _cmd_build_shipped(args: argparse.Namespace) -> int:
-    specs = [make_spec() for make_spec in SHIPPED]
+    specs = [kind.shipped for kind in kinds.KINDS]
     status, summary = build_shipped(
         args.tables, specs, lambda spec, path: _build(spec, path, args.jobs)
     )

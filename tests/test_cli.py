@@ -358,17 +358,18 @@ def test_scheduler_refused_for_the_2d_table_before_connecting(tmp_path, capsys):
 
 def test_ctrl_c_elsewhere_is_one_line(ci_table_path, tmp_path, monkeypatch, capsys):
     """Ctrl-C in the 2-D build (not chunked: nothing to keep) or in verify."""
-    from tablegen import cli
+    from tablegen import kinds
+    from tablegen.airfoil import generate as airfoil_generate
 
     def interrupt(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(cli, "generate_airfoil", interrupt)
+    monkeypatch.setattr(airfoil_generate, "generate_airfoil", interrupt)
     out = tmp_path / "t.h5"
     assert main(["generate", "--spec", "airfoil-ci", "--out", str(out)]) == 130
     assert error_line(capsys) == (
         f"interrupted: nothing was written to {out}; rerun the same command to build it"
     )
-    monkeypatch.setattr(cli, "kbar", interrupt)
+    monkeypatch.setattr(kinds, "kbar", interrupt)
     assert main(["verify", str(ci_table_path)]) == 130
     assert error_line(capsys) == "interrupted"

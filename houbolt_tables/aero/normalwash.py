@@ -30,7 +30,8 @@ from houbolt_tables.aero.guidance import recommend_grid
 from houbolt_tables.kernels.airfoil import singular_part
 from houbolt_tables.kernels.steady import steady_kbar
 from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
-from houbolt_tables.lookup.strip.table import KernelTable, domain_slack
+from houbolt_tables.lookup.base import domain_slack
+from houbolt_tables.lookup.strip.table import KernelTable
 from houbolt_tables.surfaces.grid import BoxGrid
 
 __all__ = ["normalwash_matrix"]

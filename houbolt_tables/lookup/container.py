@@ -23,6 +23,16 @@ import numpy as np
 from numpy.typing import NDArray
 
 ATTRS_DIGEST = "attrs_sha256"
+#: The interpolation every format uses (``interpolation`` attribute): tensor-product
+#: Lagrange on uniform axes (:mod:`houbolt_tables.lookup.interp`).
+INTERPOLATION_SCHEME = "lagrange-uniform"
+
+
+def interpolation_attr(orders: dict[str, int], **rules: str) -> str:
+    """The ``interpolation`` attribute: the scheme, the stencil order of each axis, and
+    any further rule a kind's reader implements (as JSON)."""
+    return json.dumps({"scheme": INTERPOLATION_SCHEME, "order": orders, **rules}, sort_keys=True)
+
 
 #: How the data arrays of both table formats are stored: compressed, each chunk
 #: checksummed, no timestamps (equal contents give equal bytes).
@@ -59,6 +69,23 @@ def attrs_digest(attrs: dict[str, Any]) -> str:
 
 
 _PIECE = 8 << 20
+
+
+def format_tag(path) -> str | None:
+    """The ``format`` attribute of the HDF5 file ``path``, or None if it has none or
+    cannot be read (the reader that opens it names the damage)."""
+    import h5py
+
+    try:
+        with h5py.File(path, "r") as f:
+            tag = f.attrs.get("format")
+    # A damaged file makes h5py raise OSError, KeyError (a damaged object header),
+    # RuntimeError or others.
+    except Exception:
+        return None
+    if isinstance(tag, bytes):
+        return tag.decode(errors="replace")
+    return tag if isinstance(tag, str) else None
 
 
 def check_digests(path, names: tuple[str, ...]) -> None:

@@ -7,8 +7,46 @@ inwards at the ends of the axis, so no value outside the nodes is used.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
+
+
+@dataclass(frozen=True)
+class UniformAxis:
+    """A uniform axis of a table, nodes ``start + i step`` for ``i < size``, and the
+    number of nodes ``order`` of its interpolation stencil.
+
+    Attributes
+    ----------
+    start, step : float
+        The first node and the spacing.
+    size : int
+        Number of nodes.
+    order : int
+        Nodes per stencil (6: quintic).
+    """
+
+    start: float
+    step: float
+    size: int
+    order: int
+
+    @classmethod
+    def of(cls, nodes: ArrayLike, order: int) -> UniformAxis:
+        """The axis of stored ``nodes`` (uniform by construction)."""
+        nodes = np.asarray(nodes, dtype=float)
+        return cls(float(nodes[0]), float(nodes[1] - nodes[0]), len(nodes), int(order))
+
+    def stencil(self, coord: NDArray[np.float64]) -> tuple[NDArray[np.intp], NDArray[np.float64]]:
+        """First node and Lagrange weights of each point's stencil (:func:`stencil`)."""
+        return stencil(coord, self.start, self.step, self.size, self.order)
+
+    @property
+    def compiled(self) -> tuple[float, float, int]:
+        """(start, step, size), as the compiled lookup takes an axis."""
+        return (self.start, self.step, self.size)
 
 
 def stencil(

@@ -13,7 +13,7 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
-from houbolt_tables.lookup import integrity
+from houbolt_tables.lookup import container, integrity
 from houbolt_tables.lookup.airfoil import layout as airfoil_layout
 from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
 from houbolt_tables.lookup.strip import layout as strip_layout
@@ -25,6 +25,7 @@ __all__ = [
     "TableNotFoundError",
     "load_airfoil_table",
     "load_table",
+    "open_table",
     "shipped_path",
 ]
 
@@ -138,6 +139,27 @@ def load_airfoil_table(
     contents = airfoil_layout.read(path)  # every array, each checked against its checksum
     integrity.check(path, None, verify=verify)
     return AirfoilKernelTable(contents, source=path)
+
+
+def open_table(path: str | Path, *, verify: bool = True) -> KernelTable | AirfoilKernelTable:
+    """Open a table file of any kind, chosen by the ``format`` tag it carries.
+
+    A file whose tag cannot be read (or names no known kind) is opened as a strip
+    table, whose reader then says what is wrong with it.
+
+    Raises
+    ------
+    TableNotFoundError
+        If the file does not exist.
+    TableFormatError
+        If it is damaged, foreign, or of another format major version.
+    """
+    openers = {
+        strip_layout.FORMAT_NAME: load_table,
+        airfoil_layout.FORMAT_NAME: load_airfoil_table,
+    }
+    path = _existing(Path(path))
+    return openers.get(container.format_tag(path), load_table)(path, verify=verify)
 
 
 def _existing(path: Path) -> Path:

@@ -20,11 +20,12 @@ from tqdm.auto import tqdm
 
 from houbolt_tables._version import __version__
 from houbolt_tables.kernels.airfoil import singular_part
+from houbolt_tables.lookup import container
 from houbolt_tables.lookup.airfoil import layout, transform
 from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
 from tablegen.airfoil.kernel import kbar2d, remainder_row
 from tablegen.airfoil.spec import AirfoilTableSpec
-from tablegen.strip.generate import in_blocks, refuse_shipped_name, write_atomic
+from tablegen.build import in_blocks, refuse_shipped_name, write_atomic
 
 log = logging.getLogger(__name__)
 
@@ -53,7 +54,7 @@ def generate_airfoil(
     ----------
     spec : AirfoilTableSpec
         What to tabulate. A spec with a shipped table's (name, version) must be
-        that table's spec (:func:`tablegen.strip.generate.refuse_shipped_name`).
+        that table's spec (:func:`tablegen.build.refuse_shipped_name`).
     path : str or Path
         The table file to write (its folder is created if missing).
     n_jobs : int
@@ -91,13 +92,8 @@ def generate_airfoil(
         "table_version": spec.version,
         "spec": spec.to_json(),
         "package_version": __version__,
-        "interpolation": json.dumps(
-            {
-                "scheme": "lagrange-uniform",
-                "order": {"s": spec.order, "u": spec.order},
-                "below_q_min": "constant",
-            },
-            sort_keys=True,
+        "interpolation": container.interpolation_attr(
+            {"s": spec.order, "u": spec.order}, **AirfoilKernelTable.rules
         ),
         "domain": json.dumps(spec.domain, sort_keys=True),
         "q_min": spec.q_min,

@@ -19,32 +19,29 @@ number of workers or the order in which chunks finish.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import logging
 import os
 import signal
 import warnings
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import joblib
 import numpy as np
 from tqdm.auto import tqdm
 
 from houbolt_tables._version import __version__
+from houbolt_tables.lookup import container
 from houbolt_tables.lookup.container import array_digest
 from houbolt_tables.lookup.strip import layout, transform
 from houbolt_tables.lookup.strip.table import KernelTable
-from tablegen.airfoil.spec import AirfoilTableSpec
+from tablegen.build import in_blocks, refuse_shipped_name, write_atomic
 from tablegen.strip.kernel import kbar, kbar_row, wake_constant
-from tablegen.strip.spec import JsonSpec, TableSpec
+from tablegen.strip.spec import TableSpec
 
 log = logging.getLogger(__name__)
 
 _SPEC_FILE = "spec.json"
-_CHECK_BLOCK = 250  # direct-kernel points per step of the error check's progress bar
 
 
 class BuildInterrupted(KeyboardInterrupt):
@@ -67,63 +64,6 @@ class BuildInterrupted(KeyboardInterrupt):
             "and path to resume"
         )
         self.parts, self.kept, self.total = parts, kept, total
-
-
-def shipped_specs() -> tuple[JsonSpec, ...]:
-    """The specs whose (name, version) are taken: the shipped tables and the ci tables."""
-    return (TableSpec.default(), TableSpec.ci(), AirfoilTableSpec.default(), AirfoilTableSpec.ci())
-
-
-def refuse_shipped_name(spec: JsonSpec, path: Path) -> None:
-    """Refuse to write a table under a shipped table's name unless it is that table.
-
-    A file's name and ``table_version`` say which data it holds; a different spec
-    under a shipped (name, version), or written to a shipped table's file name,
-    would pass for the shipped table.
-
-    Raises
-    ------
-    ValueError
-        If ``spec`` has a shipped spec's (name, version) but other contents, or
-        ``path`` is named like a shipped table and ``spec`` is not that table's.
-    """
-    for shipped in shipped_specs():
-        if spec == shipped:
-            continue
-        if (spec.name, spec.version) == (shipped.name, shipped.version):
-            if type(spec) is type(shipped):
-                differ = [
-                    f.name
-                    for f in dataclasses.fields(spec)
-                    if getattr(spec, f.name) != getattr(shipped, f.name)
-                ]
-                what = f"differs in {', '.join(differ)}"
-            else:
-                kinds = f"{type(spec).__name__}, that table {type(shipped).__name__}"
-                what = f"is of another kind ({kinds})"
-            raise ValueError(
-                f"spec name {spec.name!r} version {spec.version!r} is the shipped table "
-                f"{shipped.filename}, but this spec {what}: give it its own name "
-                f"(the spec's 'name' field)"
-            )
-        if path.name == shipped.filename:
-            raise ValueError(
-                f"{path}: the file name of the shipped table {shipped.name} {shipped.version}, "
-                f"and this spec ({spec.filename}) is not that table's: write to another "
-                f"name, such as {path.with_name(spec.filename)}"
-            )
-
-
-def write_atomic(path: Path, write: Callable[[Path, Any], None], contents: Any) -> None:
-    """``write(tmp, contents)`` to ``<path>.tmp``, then rename it to ``path``; on any
-    failure (Ctrl-C included) the temporary is removed and ``path`` left as it was."""
-    tmp = path.with_name(path.name + ".tmp")
-    try:
-        write(tmp, contents)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
 
 
 def compute_chunk(spec: TableSpec, n: int, k_first: int) -> np.ndarray:
@@ -340,17 +280,8 @@ def _assemble(
         "table_version": spec.version,
         "spec": spec.to_json(),
         "package_version": __version__,
-        "interpolation": json.dumps(
-            {
-                "scheme": "lagrange-uniform",
-                "order": {
-                    "u": spec.order,
-                    "tau": spec.order,
-                    "sigma": spec.order,
-                    "x_bridge": spec.order,
-                },
-            },
-            sort_keys=True,
+        "interpolation": container.interpolation_attr(
+            {axis: spec.order for axis in ("u", "tau", "sigma", "x_bridge")}
         ),
         "domain": json.dumps(spec.domain, sort_keys=True),
         "kappa0": spec.kappa0,
@@ -399,23 +330,6 @@ def random_bridge_points(spec: TableSpec, count: int, seed: int) -> tuple[np.nda
     _, n, kappa, mach = random_points(spec, count, seed)
     rng = np.random.default_rng(seed + 1)
     return rng.uniform(-spec.x_min, spec.x_min, count), np.maximum(n, 1), kappa, mach
-
-
-def in_blocks(
-    direct: Callable[..., np.ndarray], points: tuple[np.ndarray, ...], bar: tqdm
-) -> np.ndarray:
-    """``direct(*points)``, ``_CHECK_BLOCK`` points at a time, each block counted on ``bar``.
-
-    The direct kernels (:func:`tablegen.kernel.kbar`, :func:`tablegen.airfoil.kernel.kbar2d`)
-    run one quadrature per distinct (n, kappa, M) or (kappa, M), and random points
-    never share one: the blocks change no value, nor the error stored in the file.
-    """
-    out = np.empty(len(points[0]), dtype=complex)
-    for start in range(0, len(out), _CHECK_BLOCK):
-        block = slice(start, start + _CHECK_BLOCK)
-        out[block] = direct(*(p[block] for p in points))
-        bar.update(len(out[block]))
-    return out
 
 
 def measure_error(

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -12,12 +12,12 @@ from houbolt_tables import _validate
 from houbolt_tables.kernels.airfoil import singular_part
 from houbolt_tables.lookup import interp
 from houbolt_tables.lookup.airfoil import layout, transform
-from houbolt_tables.lookup.container import TableFormatError
+from houbolt_tables.lookup.base import Table
 
 __all__ = ["AirfoilKernelTable"]
 
 
-class AirfoilKernelTable:
+class AirfoilKernelTable(Table):
     """The tabulated 2-D kernel ``F2D(X; kappa, M)`` per unit span.
 
     Parameters
@@ -28,19 +28,14 @@ class AirfoilKernelTable:
         The file it came from, for messages.
     """
 
+    #: Below ``q_min`` the node value at ``q_min`` is used (the layout's ``q_min``).
+    rules: ClassVar[dict[str, str]] = {"below_q_min": "constant"}
+    noun: ClassVar[str] = "2-D table"
+
     def __init__(self, contents: layout.AirfoilTableContents, source: Path | None = None) -> None:
-        self._c = contents
-        self.source = source
-        scheme = json.loads(contents.attrs["interpolation"])
-        if scheme.get("scheme") != "lagrange-uniform" or scheme.get("below_q_min") != "constant":
-            raise TableFormatError(f"{source}: unknown interpolation scheme {scheme!r}")
-        self._order = scheme["order"]
-        self._axes = {
-            name: (float(v[0]), float(v[1] - v[0]), len(v))
-            for name, v in (("s", contents.s), ("u", contents.u))
-        }
+        super().__init__(contents, source)
+        self._axes = {"s": self._axis("s", contents.s), "u": self._axis("u", contents.u)}
         self._q_min = float(contents.attrs["q_min"])
-        self._domain = json.loads(contents.attrs["domain"])
 
     def __repr__(self) -> str:
         d = self._domain
@@ -50,19 +45,9 @@ class AirfoilKernelTable:
         )
 
     @property
-    def version(self) -> str:
-        """Version of the table's data."""
-        return str(self._c.attrs["table_version"])
-
-    @property
-    def attrs(self) -> dict:
-        """The file's attributes."""
-        return dict(self._c.attrs)
-
-    @property
     def domain(self) -> dict[str, tuple[float, float]]:
         """Bounds of ``|q| = kappa |X|`` and of the Mach number."""
-        return {k: (float(lo), float(hi)) for k, (lo, hi) in self._domain.items()}
+        return dict(self._domain)
 
     def kbar2d(self, x: ArrayLike, kappa: ArrayLike, mach: ArrayLike) -> NDArray[np.complex128]:
         """The 2-D kernel ``F2D`` per unit span by table lookup.
@@ -94,13 +79,8 @@ class AirfoilKernelTable:
         shape = x.shape
         x, kappa, mach = (a.ravel() for a in (x, kappa, mach))
         q = kappa * x
-        for name, values in (("kappa |x|", np.abs(q)), ("mach", mach)):
-            lo, hi = self.domain["q" if name != "mach" else "mach"]
-            if values.size and values.max() > hi * (1 + 1e-12):
-                raise ValueError(
-                    f"{name} outside the 2-D table's domain [{lo:g}, {hi:g}] (got up to "
-                    f"{values.max():g}); the table never extrapolates"
-                )
+        self._refuse_outside("kappa |x|", np.abs(q), self._domain["q"])
+        self._refuse_outside("mach", mach, self._domain["mach"])
         out = singular_part(x, kappa, mach)
         table = (q != 0) & (mach > 0)
         if np.any(table):
@@ -108,8 +88,8 @@ class AirfoilKernelTable:
             # Below q_min, T2 is constant to within the stored below_q_min error.
             u = np.log(np.maximum(np.abs(qt), self._q_min))
             stencils = [
-                interp.stencil(layout.mach_coordinate(mt), *self._axes["s"], self._order["s"]),
-                interp.stencil(u, *self._axes["u"], self._order["u"]),
+                self._axes["s"].stencil(layout.mach_coordinate(mt)),
+                self._axes["u"].stencil(u),
             ]
             t = interp.tensor(self._c.values, (qt > 0).astype(np.intp), stencils)
             out[table] = transform.decode(t, qt, mt) / x[table]

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import warnings
 from pathlib import Path
 from typing import NoReturn
@@ -13,13 +12,13 @@ from numpy.typing import ArrayLike, NDArray
 from houbolt_tables import _validate
 from houbolt_tables.lookup import interp
 from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
-from houbolt_tables.lookup.container import TableFormatError
+from houbolt_tables.lookup.base import Table, domain_slack
 from houbolt_tables.lookup.strip import layout, transform
 
 __all__ = ["KernelTable"]
 
 
-class KernelTable:
+class KernelTable(Table):
     """A tabulated strip-averaged kernel ``F = rho U lambda^2 Kbar``.
 
     Parameters
@@ -41,8 +40,7 @@ class KernelTable:
         *,
         airfoil: AirfoilKernelTable | None = None,
     ) -> None:
-        self._c = contents
-        self.source = source
+        super().__init__(contents, source)
         self._airfoil = airfoil
         if contents.values is None and source is None:
             raise ValueError("contents without values need the source file to read them from")
@@ -55,23 +53,15 @@ class KernelTable:
         )
         self._strips_read = len(contents.n) if contents.values is not None else 0
         self._bridge = contents.bridge
-        scheme = json.loads(contents.attrs["interpolation"])
-        if scheme.get("scheme") != "lagrange-uniform":
-            raise TableFormatError(f"{source}: unknown interpolation scheme {scheme!r}")
-        self._order = scheme["order"]
         # Contents not yet written (the generator's own check) are of the current version.
         self._handover = transform.HANDOVERS[contents.attrs.get("transform", transform.CURRENT)]
         self._axes = {
-            name: (float(v[0]), float(v[1] - v[0]), len(v))
-            for name, v in (("u", contents.u), ("tau", contents.tau), ("sigma", contents.sigma))
+            name: self._axis(name, nodes)
+            for name, nodes in (("u", contents.u), ("tau", contents.tau), ("sigma", contents.sigma))
         }
         if contents.has_bridge:
-            xb = contents.x_bridge
-            self._axes["x_bridge"] = (float(xb[0]), float(xb[1] - xb[0]), len(xb))
-        w = contents.tau_wake
-        self._wake_axis = (float(w[0]), float(w[1] - w[0]), len(w))
-        domain = json.loads(contents.attrs["domain"])
-        self._domain = {k: (float(lo), float(hi)) for k, (lo, hi) in domain.items()}
+            self._axes["x_bridge"] = self._axis("x_bridge", contents.x_bridge)
+        self._wake_axis = self._axis("tau_wake", contents.tau_wake, order="tau")
         (x_lo, x_hi), n_hi, kappa_hi, mach_hi = (
             self._domain[a] for a in ("x", "n", "kappa", "mach")
         )
@@ -86,14 +76,15 @@ class KernelTable:
             ]
         )
         # What the compiled lookup needs of the table besides its arrays.
+        axes = [self._axes[a] for a in ("u", "tau", "sigma")]
+        bridge = self._axes.get("x_bridge")
         self._compiled_axes = np.array(
-            [self._axes[a] for a in ("u", "tau", "sigma")]
-            + [self._wake_axis, self._axes.get("x_bridge", (0.0, 1.0, 0))],
+            [a.compiled for a in [*axes, self._wake_axis]]
+            + [bridge.compiled if bridge else (0.0, 1.0, 0)],
             dtype=float,
         )
         self._compiled_orders = np.array(
-            [self._order[a] for a in ("u", "tau", "sigma")] + [self._order.get("x_bridge", 0)],
-            dtype=np.int64,
+            [a.order for a in axes] + [bridge.order if bridge else 0], dtype=np.int64
         )
         self._compiled_params = np.array(
             [
@@ -140,16 +131,6 @@ class KernelTable:
         return self._airfoil
 
     @property
-    def version(self) -> str:
-        """Version of the table's data (not of the file format)."""
-        return str(self._c.attrs["table_version"])
-
-    @property
-    def attrs(self) -> dict:
-        """The file's attributes."""
-        return dict(self._c.attrs)
-
-    @property
     def domain(self) -> dict[str, tuple[float, float]]:
         """Bounds of each argument of :meth:`kbar`: |x|, |n|, kappa, mach, and, for a
         table with a bridge, ``x_bridge``: the |x| it covers for n != 0 (from 0)."""
@@ -176,19 +157,10 @@ class KernelTable:
         x = _validate.offsets(x, n)
         dom = self.domain
         near = (np.abs(x) < dom["x"][0]) & (n > 0) if "x_bridge" in dom else np.zeros(x.shape, bool)
-        for name, values, (lo, hi) in (
-            ("|x|", np.abs(x[~near]), dom["x"]),
-            ("|n|", n, dom["n"]),
-            ("kappa", kappa, dom["kappa"]),
-            ("mach", mach, dom["mach"]),
-        ):
-            slack = domain_slack(lo, hi)
-            if values.size and (values.min() < lo - slack or values.max() > hi + slack):
-                raise ValueError(
-                    f"{name} outside the table's domain [{lo:g}, {hi:g}] "
-                    f"(got range [{values.min():g}, {values.max():g}]); "
-                    "the table never extrapolates: use a larger table or the direct kernel"
-                )
+        self._refuse_outside("|x|", np.abs(x[~near]), dom["x"])
+        self._refuse_outside("|n|", n, dom["n"])
+        self._refuse_outside("kappa", kappa, dom["kappa"])
+        self._refuse_outside("mach", mach, dom["mach"])
         raise ValueError("points outside the table's domain")  # the scan and the checks differ
 
     def kbar(
@@ -273,10 +245,8 @@ class KernelTable:
         if plane is None:
             tau = layout.kappa_coordinate(kappa, c.kappa0, c.kappa1)
             kappa_stencils = [
-                interp.stencil(tau, *self._axes["tau"], self._order["tau"]),
-                interp.stencil(
-                    layout.mach_coordinate(mach), *self._axes["sigma"], self._order["sigma"]
-                ),
+                self._axes["tau"].stencil(tau),
+                self._axes["sigma"].stencil(layout.mach_coordinate(mach)),
             ]
         else:
             tau, values, bridge = plane
@@ -287,7 +257,7 @@ class KernelTable:
         far = ~near
         if np.any(far):
             xf, nf = x[far], n[far]
-            u_stencil = interp.stencil(np.log(np.abs(xf)), *self._axes["u"], self._order["u"])
+            u_stencil = self._axes["u"].stencil(np.log(np.abs(xf)))
             lead = (xf > 0).astype(np.intp) * values.shape[1] + nf
             t = interp.tensor(values, lead, [*_take(kappa_stencils, far), u_stencil])
             wake = self._wake(tau if plane is not None else tau[far], nf)
@@ -295,7 +265,7 @@ class KernelTable:
             out[far] = transform.decode(t, xf, nf, kf, mf, wake, self._handover)
         if np.any(near):
             xn, nn = x[near], n[near]
-            x_stencil = interp.stencil(xn, *self._axes["x_bridge"], self._order["x_bridge"])
+            x_stencil = self._axes["x_bridge"].stencil(xn)
             t = interp.tensor(bridge, nn - 1, [*_take(kappa_stencils, near), x_stencil])
             kn, mn = (kappa, mach) if plane is not None else (kappa[near], mach[near])
             out[near] = transform.decode_bridge(t, xn, nn, kn, mn)
@@ -303,7 +273,7 @@ class KernelTable:
 
     def _wake(self, tau: NDArray, n: NDArray) -> NDArray[np.float64]:
         """C_n(kappa) at each (tau, n) pair (tau of length 1 broadcasts)."""
-        stencil = interp.stencil(tau, *self._wake_axis, self._order["tau"])
+        stencil = self._wake_axis.stencil(tau)
         if len(tau) == 1:
             stencil = (np.repeat(stencil[0], len(n)), np.repeat(stencil[1], len(n), axis=0))
         return interp.tensor(self._c.wake, n, [stencil]).real
@@ -314,10 +284,8 @@ class KernelTable:
         """``values`` (side, n, tau, sigma, u) and ``bridge`` interpolated to one
         (kappa, M): shapes (side, n, u) and (n_bridge, x_bridge)."""
         (j, wt), (k, ws) = (
-            interp.stencil(tau, *self._axes["tau"], self._order["tau"]),
-            interp.stencil(
-                layout.mach_coordinate(mach), *self._axes["sigma"], self._order["sigma"]
-            ),
+            self._axes["tau"].stencil(tau),
+            self._axes["sigma"].stencil(layout.mach_coordinate(mach)),
         )
         rows, cols = slice(j[0], j[0] + len(wt[0])), slice(k[0], k[0] + len(ws[0]))
         plane = np.einsum("snabu,a,b->snu", values[:, :, rows, cols], wt[0], ws[0])
@@ -332,13 +300,6 @@ _SORT_ABOVE = 1 << 12
 #: Points at one (kappa, M) above this many interpolate the table's (kappa, M) plane
 #: first (a few hundred microseconds, then a one-axis stencil per point).
 _PLANE_ABOVE = 1 << 11
-
-
-def domain_slack(lo: float, hi: float) -> float:
-    """How far beyond a bound of the domain ``[lo, hi]`` a lookup may go: values
-    computed through the axis maps (exp(u), tanh(sigma), ...) miss the bounds by a
-    few ulps, which the pad nodes beyond the edges cover."""
-    return 1e-12 * max(abs(lo), abs(hi), 1.0)
 
 
 def _take(stencils: list[tuple[NDArray, NDArray]], mask: NDArray) -> list[tuple[NDArray, NDArray]]:

@@ -1242,7 +1242,7 @@ times (rectangle) and {asm_ratio_swept} times (swept) faster than panelaero.
 
 ## The report's errata, as this package treats them
 
-kernel-notes.md "Where the report text is wrong or approximate", and the misprints of
+the project's design notes (where the report text is wrong or approximate), and the misprints of
 Section VII's grid tables that tests/test_guidance.py names (printed values taken from
 that file); the last column is measured in this run.
 
@@ -1268,8 +1268,8 @@ that file); the last column is measured in this run.
 - Scheme I converges at first order in the box size (section 3: fitted slopes
   {slope_05} and {slope_1}); use `richardson` over two refinements.
 - Same-strip matrix entries differ from the doublet lattice by up to {dlm_same_05}
-  (kappa = 0.5; {dlm_same_025} at 0.25): the doublet lattice's spanwise fit is the
-  approximate one (kernel-notes.md); loads differ by {osc_max} or less (section 5).
+  (kappa = 0.5; {dlm_same_025} at 0.25): the doublet lattice's spanwise fit
+  across the strip is the approximate one; loads differ by {osc_max} or less (section 5).
 - Lookup speed: {lookup_points:,} random lookups with a different (kappa, M) per point
   take {lookup_random}, with one (kappa, M) shared by all points, as in a matrix,
   {lookup_shared}. The 0.5 s target of issue 2 for the random case is not met without
@@ -1328,7 +1328,7 @@ ERRATA = (
         "wake constant of the load strip C_0 = -2/pi (its small-kappa value)",
         "exact C_0, the finite part of eq 59 (`tablegen.kernel.wake_constant`)",
         "\\|-2/pi - C_0\\| / \\|C_0\\| = {wake_list} at kappa = {wake_kappas} "
-        "({wake_list_approx} of 2/pi, the figures of kernel-notes.md); at (X, n, kappa, M) = "
+        "({wake_list_approx} of 2/pi, as errata lists often quote it); at (X, n, kappa, M) = "
         "{wake_point} that is {wake_f} of F",
     ),
     (
@@ -1344,7 +1344,7 @@ ERRATA = (
         "E1 form, valid for both signs (`houbolt_tables.kernels.airfoil.incompressible`)",
         "at X = {eq67_x}, kappa = {eq67_kappa:g}: with Ci(t) for t < 0 read as Ci(\\|t\\|) "
         "(Si odd), eq 67 equals the E1 form to {eq67_even}; with Ci on its principal branch, "
-        "Ci(\\|t\\|) + i pi, it is {eq67_principal} off (kernel-notes.md asks for the "
+        "Ci(\\|t\\|) + i pi, it is {eq67_principal} off (one might ask for the "
         "principal branch: see the note below)",
     ),
 )
@@ -1486,7 +1486,7 @@ def _accuracy_sentence(table: KernelTable, te: dict, scan: dict) -> str:
 def _eq67_note(eq67: dict) -> str:
     if eq67["even"] < 1e-10 and eq67["principal"] > 1e-3:
         return (
-            "Note on eq (67): kernel-notes.md says that eq 67 needs Ci of a negative argument "
+            "Note on eq (67): one might read eq 67 as needing Ci of a negative argument "
             "on the principal branch. For eq 67 as the report text prints it, "
             "(1/(2 pi x)) (-1 + i (omega x/U) e^(-i omega x/U) [Ci + i pi/2 + i Si]), the "
             "measurement above says the opposite: read Ci as even, Ci(|t|), and Si as odd; "

@@ -3,7 +3,7 @@
 ``w/U = A @ dCp`` with ``A_ij = 0.5 F(X_ij, n_ij, kappa, M) eps_j / lambda``:
 ``X_ij = (x_downwash_i - x_load_j) / lambda``, ``n_ij`` the strip offset,
 ``eps_j`` box j's chord, ``kappa = 2 k lambda / ref_chord`` and F the
-strip-averaged kernel (kernel-notes.md, normalwash form). For a grid with a
+strip-averaged kernel (docs/theory.md §7, the normalwash form). For a grid with a
 symmetry plane the image of load strip j seen by strip i has offset
 ``i + j + 1``; symmetric motion adds it, antisymmetric motion subtracts it.
 

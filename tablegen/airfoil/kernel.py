@@ -2,7 +2,7 @@
 
 Per unit span, with lengths in any unit, ``kappa = omega / U`` in the inverse unit,
 ``beta^2 = 1 - M^2``, ``a = kappa / beta^2``, ``mu = kappa M / beta^2`` and time factor
-``exp(+i omega t)`` (conventions of ``kernel-notes.md``), the two-dimensional kernel is
+``exp(+i omega t)`` (conventions of ``docs/theory.md`` §9), the two-dimensional kernel is
 
     F2D(X) = (beta^2/4pi) e^{-i kappa X} FP Int_{-inf}^{X} g(xi) e^{i a xi} dxi,
     g(xi) = -(i pi mu / beta) H1^(2)(mu |xi|) / |xi|.

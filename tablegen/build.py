@@ -88,5 +88,3 @@ def in_blocks(
         out[block] = direct(*(p[block] for p in points))
         bar.update(len(out[block]))
     return out
-
-

@@ -102,11 +102,13 @@ def test_grid_refuses_inconsistent_fields(grid):
         _with(grid, "load_points", 9, 1, 0.3)
     # A half grid holds the starboard strips only; port strips would overlap the images.
     with pytest.raises(ValueError, match=r"strip\[0\] = -8 on a grid with a symmetry plane"):
-        dataclasses.replace(grid, symmetric=True)
-    with pytest.raises(ValueError, match=r"both symmetric .* and two_dimensional"):
-        dataclasses.replace(Airfoil(1.0).grid(4), symmetric=True)
-    with pytest.raises(ValueError, match=r"symmetric must be True or False"):
-        dataclasses.replace(grid, symmetric="no")
+        grid.with_symmetry(Symmetry.SYMMETRIC)
+    with pytest.raises(ValueError, match=r"an AirfoilGrid \(infinite span\) has no symmetry plane"):
+        Airfoil(1.0).grid(4).with_symmetry(Symmetry.SYMMETRIC)
+    with pytest.raises(ValueError, match=r"BoxGrid symmetry must be a houbolt_tables.Symmetry"):
+        dataclasses.replace(grid, symmetry="no")
+    with pytest.raises(ValueError, match=r"BoxGrid symmetry must be a houbolt_tables.Symmetry"):
+        dataclasses.replace(grid, symmetry=True)
 
 
 def test_grid_arrays_are_private_and_read_only(grid):

@@ -79,10 +79,8 @@ class AeroMatrix:
         matrix.flags.writeable = False  # our own array: nobody else holds it
         self._grid, self._matrix = grid, matrix
         self._mach, self._k, self._ref_chord = float(mach), float(k), float(ref_chord)
-        if not grid.symmetric:
-            self._symmetry = Symmetry.NONE
-        else:
-            self._symmetry = Symmetry.ANTISYMMETRIC if antisymmetric else Symmetry.SYMMETRIC
+        # normalwash_matrix refused antisymmetric=True on a grid without images.
+        self._symmetry = Symmetry.ANTISYMMETRIC if antisymmetric else grid.symmetry
         self._lu = lu_factor(matrix)
 
     @property

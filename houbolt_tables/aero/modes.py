@@ -260,7 +260,7 @@ def generalized_forces(modes: Modes, dcp: ArrayLike) -> NDArray[np.complex128]:
 def _symmetry(grid: BoxGrid, symmetry: Symmetry | int | None) -> Symmetry:
     """The symmetry of modes on ``grid``: given, or the grid's default; checked."""
     if symmetry is None:
-        return Symmetry.SYMMETRIC if grid.symmetric else Symmetry.NONE
+        return grid.symmetry
     symmetry = Symmetry.of(symmetry)
     if grid.symmetric and symmetry is Symmetry.NONE:
         raise ValueError(
@@ -270,7 +270,13 @@ def _symmetry(grid: BoxGrid, symmetry: Symmetry | int | None) -> Symmetry:
             "one Modes for each, or use a full-span grid for motion of no symmetry"
         )
     if not grid.symmetric and symmetry is not Symmetry.NONE:
-        kind = "two-dimensional" if grid.two_dimensional else "full-span"
+        kind = (
+            "two-dimensional"
+            if grid.two_dimensional
+            else "full-span"
+            if grid.strip.min() < 0
+            else "half (no images)"
+        )
         raise ValueError(
             f"symmetry=Symmetry.{symmetry.name} on a {kind} grid, which holds every box: its "
             "modes may move in any way, and their symmetry is Symmetry.NONE (the default "

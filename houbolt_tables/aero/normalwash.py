@@ -33,6 +33,7 @@ from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
 from houbolt_tables.lookup.base import domain_slack
 from houbolt_tables.lookup.strip.table import KernelTable
 from houbolt_tables.surfaces.grid import BoxGrid
+from houbolt_tables.surfaces.symmetry import Symmetry
 
 __all__ = ["normalwash_matrix"]
 
@@ -298,7 +299,9 @@ def normalwash_matrix(
         Reference chord of ``k`` (same unit as the grid).
     antisymmetric : bool
         For a grid with a symmetry plane: antisymmetric motion (images
-        subtracted) instead of symmetric (images added).
+        subtracted) whatever the grid's ``symmetry`` says; by default the grid's
+        ``symmetry`` decides (``SYMMETRIC`` adds the images, ``ANTISYMMETRIC``
+        subtracts them, ``NONE`` has none).
 
     Returns
     -------
@@ -320,8 +323,9 @@ def normalwash_matrix(
         raise ValueError(f"antisymmetric must be True or False, got {antisymmetric!r}")
     if antisymmetric and not grid.symmetric:
         raise ValueError(
-            "antisymmetric=True needs a grid with a symmetry plane (symmetric=True); a "
-            "full-span or two-dimensional grid holds every box: use antisymmetric=False"
+            f"antisymmetric=True needs a grid with a symmetry plane (symmetric=True), "
+            f"and this grid has symmetry {grid.symmetry.name}: it has no images; use "
+            "antisymmetric=False"
         )
     if grid.two_dimensional:
         _check_airfoil_domain(table, grid, machs, ks, ref_chord)
@@ -332,7 +336,8 @@ def normalwash_matrix(
     kappas = 2.0 * ks * lam / ref_chord
     terms = [(1.0, _plan(grid, image=False))]
     if grid.symmetric:
-        terms.append((-1.0 if antisymmetric else 1.0, _plan(grid, image=True)))
+        anti = antisymmetric or grid.symmetry is Symmetry.ANTISYMMETRIC
+        terms.append((-1.0 if anti else 1.0, _plan(grid, image=True)))
     if np.any(kappas > 0):
         _check_domain(table, grid, [(xs, ns) for _, (xs, ns, _) in terms], machs, ks, ref_chord)
     # Warnings only for a matrix that will be built: a refused one gets its error alone.

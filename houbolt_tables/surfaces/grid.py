@@ -15,11 +15,14 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import ClassVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["BoxGrid"]
+from houbolt_tables.surfaces.symmetry import Symmetry
+
+__all__ = ["AirfoilGrid", "BoxGrid"]
 
 
 @dataclass(frozen=True)
@@ -40,11 +43,13 @@ class BoxGrid:
         Strip index k, centre at ``y = (k + 1/2) strip_width``.
     strip_width : float
         lambda, the common width of all strips.
-    symmetric : bool
-        Only the starboard half is held; matrices add (or, antisymmetric,
-        subtract) the mirror images of the loads.
+    symmetry : Symmetry
+        As Nastran's AERO ``SYMXZ``: ``SYMMETRIC`` or ``ANTISYMMETRIC``, the
+        starboard half of a wing with a symmetry plane at y = 0 (matrices add, or
+        subtract, the mirror images of the loads); ``NONE``, the boxes as given and
+        nothing else (a full span, or a half wing analysed without its image).
     two_dimensional : bool
-        An infinite-span airfoil (per unit span).
+        Class attribute: False here, True for :class:`AirfoilGrid`.
     """
 
     load_points: NDArray[np.float64]
@@ -53,8 +58,9 @@ class BoxGrid:
     chords: NDArray[np.float64]
     strip: NDArray[np.int64]
     strip_width: float
-    symmetric: bool = False
-    two_dimensional: bool = False
+    symmetry: Symmetry = Symmetry.NONE
+
+    two_dimensional: ClassVar[bool] = False
 
     def __post_init__(self) -> None:
         """Check the fields and keep read-only copies of the arrays.
@@ -69,17 +75,12 @@ class BoxGrid:
         ValueError
             Naming the field, the first bad box and what it must be.
         """
-        for name in ("symmetric", "two_dimensional"):
-            flag = getattr(self, name)
-            if not isinstance(flag, bool | np.bool_):
-                raise ValueError(f"BoxGrid {name} must be True or False, got {flag!r}")
+        object.__setattr__(self, "symmetry", Symmetry.of(self.symmetry, "BoxGrid symmetry"))
         if self.symmetric and self.two_dimensional:
             raise ValueError(
-                "BoxGrid cannot be both symmetric (a half span with a symmetry plane) and "
-                "two_dimensional (an infinite-span airfoil): set one of them to False"
+                f"an AirfoilGrid (infinite span) has no symmetry plane, got symmetry "
+                f"{self.symmetry.name}: use Symmetry.NONE"
             )
-        object.__setattr__(self, "symmetric", bool(self.symmetric))
-        object.__setattr__(self, "two_dimensional", bool(self.two_dimensional))
         arrays = {
             name: _real_field(name, getattr(self, name))
             for name in ("load_points", "downwash_points", "areas", "chords", "strip")
@@ -122,8 +123,9 @@ class BoxGrid:
             i = _first(strip < 0)
             raise ValueError(
                 f"BoxGrid strip[{i}] = {strip[i]:g} on a grid with a symmetry plane "
-                "(symmetric=True), which holds the starboard half only: strips must be >= 0 "
-                "(the image of strip k is strip -k - 1); use symmetric=False for a full span"
+                f"(symmetry {self.symmetry.name}), which holds the starboard half only: "
+                "strips must be >= 0 (the image of strip k is strip -k - 1); use "
+                "Symmetry.NONE for a full span"
             )
         width = self.strip_width
         if isinstance(width, bool) or np.ndim(width) != 0:
@@ -160,8 +162,8 @@ class BoxGrid:
         if not isinstance(other, BoxGrid):
             return NotImplemented
         return self is other or (
-            (self.strip_width, self.symmetric, self.two_dimensional)
-            == (other.strip_width, other.symmetric, other.two_dimensional)
+            (type(self), self.strip_width, self.symmetry)
+            == (type(other), other.strip_width, other.symmetry)
             and all(
                 np.array_equal(getattr(self, name), getattr(other, name))
                 for name in ("load_points", "downwash_points", "areas", "chords", "strip")
@@ -172,9 +174,32 @@ class BoxGrid:
         if self.two_dimensional:
             layout = "two-dimensional airfoil, per unit span"
         else:
-            half = "half span with symmetry plane y = 0" if self.symmetric else "full span"
+            half = (
+                f"half span with symmetry plane y = 0 ({self.symmetry.name.lower()} motion)"
+                if self.symmetric
+                else "full span"
+                if self.strip.min() < 0
+                else "half span alone, no images"
+            )
             layout = f"{len(np.unique(self.strip))} strips of width {self.strip_width:g}, {half}"
-        return f"BoxGrid({self.size} boxes, {layout})"
+        return f"{type(self).__name__}({self.size} boxes, {layout})"
+
+    @property
+    def symmetric(self) -> bool:
+        """Whether the grid has a symmetry plane: its matrices add (``SYMMETRIC``) or
+        subtract (``ANTISYMMETRIC``) the mirror images of the loads."""
+        return self.symmetry is not Symmetry.NONE
+
+    def with_symmetry(self, symmetry: Symmetry | int) -> BoxGrid:
+        """The same boxes with another symmetry (a half grid's other motion, or the
+        half alone with ``NONE``).
+
+        Raises
+        ------
+        ValueError
+            If the boxes cannot have it (a symmetry plane needs strips >= 0).
+        """
+        return replace(self, symmetry=Symmetry.of(symmetry))
 
     @property
     def size(self) -> int:
@@ -230,20 +255,21 @@ class BoxGrid:
                     f"and {g.strip_width:g}; choose spanwise counts that make the strip "
                     "widths equal (unequal strips are not supported)"
                 )
-            if g.symmetric != first.symmetric or g.two_dimensional != first.two_dimensional:
+            if g.symmetry is not first.symmetry or type(g) is not type(first):
                 raise ValueError(
-                    "surfaces to combine must all be full-span, all symmetric or all "
-                    "two-dimensional"
+                    "surfaces to combine must share one symmetry (all without images, all "
+                    "symmetric or all antisymmetric) and one grid kind, got "
+                    f"{type(first).__name__} {first.symmetry.name} and "
+                    f"{type(g).__name__} {g.symmetry.name}"
                 )
-        return cls(
+        return type(first)(
             load_points=np.concatenate([g.load_points for g in grids]),
             downwash_points=np.concatenate([g.downwash_points for g in grids]),
             areas=np.concatenate([g.areas for g in grids]),
             chords=np.concatenate([g.chords for g in grids]),
             strip=np.concatenate([g.strip for g in grids]),
             strip_width=first.strip_width,
-            symmetric=first.symmetric,
-            two_dimensional=first.two_dimensional,
+            symmetry=first.symmetry,
         )
 
 
@@ -262,3 +288,12 @@ def _first(bad: NDArray[np.bool_]) -> int:
 
 def _show(row: NDArray) -> str:
     return f"({', '.join(f'{v:g}' for v in row)})" if np.ndim(row) else f"{row:g}"
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class AirfoilGrid(BoxGrid):
+    """The boxes of a flat airfoil in two-dimensional flow (infinite span): one strip,
+    per unit span (``strip_width`` 1, ``areas`` the box chords); matrices use the 2-D
+    kernel (:class:`houbolt_tables.Airfoil` makes them)."""
+
+    two_dimensional: ClassVar[bool] = True

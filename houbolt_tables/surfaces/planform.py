@@ -15,7 +15,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from houbolt_tables.surfaces.grid import BoxGrid
+from houbolt_tables.surfaces.grid import AirfoilGrid, BoxGrid
+from houbolt_tables.surfaces.symmetry import Symmetry
 
 __all__ = ["Airfoil", "Planform"]
 
@@ -113,6 +114,7 @@ class Planform:
         spanwise: int,
         *,
         symmetric: bool = False,
+        symmetry: Symmetry | int | None = None,
         chord_divisions: Sequence[float] | None = None,
     ) -> BoxGrid:
         """Cut the planform into boxes.
@@ -126,7 +128,13 @@ class Planform:
             Equal-width strips over the semispan (per half).
         symmetric : bool
             False: the full span (the half mirrored about y = 0, 2 spanwise
-            strips in all). True: the starboard half with a symmetry plane.
+            strips in all). True: the starboard half with a symmetry plane,
+            symmetric motion (``symmetry=Symmetry.SYMMETRIC``).
+        symmetry : Symmetry, optional
+            The starboard half alone, as Nastran's AERO ``SYMXZ`` says:
+            ``SYMMETRIC`` or ``ANTISYMMETRIC`` motion about a symmetry plane at
+            y = 0, or ``NONE``, the half wing without any image. Given, it
+            replaces ``symmetric``.
         chord_divisions : sequence of float, optional
             Box edges as fractions of the local chord, from 0 to 1.
 
@@ -137,8 +145,18 @@ class Planform:
         edges = _divisions(chordwise, chord_divisions)
         if not isinstance(spanwise, int | np.integer) or spanwise < 1:
             raise ValueError(f"spanwise must be a whole number >= 1, got {spanwise!r}")
+        if symmetry is None:
+            half, symmetry = symmetric, Symmetry.SYMMETRIC if symmetric else Symmetry.NONE
+        else:
+            symmetry = Symmetry.of(symmetry)
+            if symmetric and symmetry is Symmetry.NONE:
+                raise ValueError(
+                    "symmetric=True asks for a symmetry plane and symmetry=Symmetry.NONE "
+                    "for none: give one of them"
+                )
+            half = True
         width = self.semispan / spanwise
-        strips = np.arange(0 if symmetric else -spanwise, spanwise)
+        strips = np.arange(0 if half else -spanwise, spanwise)
         y = (strips + 0.5) * width
         le = self.leading_edge(y)[:, None]
         chord = self.chord(y)[:, None]
@@ -153,7 +171,7 @@ class Planform:
             chords=np.broadcast_to(eps, shape).ravel().copy(),
             strip=np.broadcast_to(strips[:, None], shape).ravel().astype(np.int64),
             strip_width=float(width),
-            symmetric=symmetric,
+            symmetry=symmetry,
         )
 
 
@@ -173,7 +191,9 @@ class Airfoil:
         if not np.isfinite(self.chord) or self.chord <= 0:
             raise ValueError(f"chord must be positive and finite, got {self.chord!r}")
 
-    def grid(self, chordwise: int, *, chord_divisions: Sequence[float] | None = None) -> BoxGrid:
+    def grid(
+        self, chordwise: int, *, chord_divisions: Sequence[float] | None = None
+    ) -> AirfoilGrid:
         """Cut the chord into boxes (Section VI: a load at each box's 1/4 chord, a
         downwash point at its 3/4 chord).
 
@@ -186,19 +206,17 @@ class Airfoil:
 
         Returns
         -------
-        BoxGrid
-            ``two_dimensional = True``: one strip, per unit span
-            (``strip_width = 1``, ``areas`` = box chords).
+        AirfoilGrid
+            One strip, per unit span (``strip_width = 1``, ``areas`` = box chords).
         """
         edges = self.chord * _divisions(chordwise, chord_divisions)
         eps = np.diff(edges)
         zero = np.zeros(len(eps))
-        return BoxGrid(
+        return AirfoilGrid(
             load_points=np.column_stack([edges[:-1] + 0.25 * eps, zero]),
             downwash_points=np.column_stack([edges[:-1] + 0.75 * eps, zero]),
             areas=eps.copy(),
             chords=eps,
             strip=np.zeros(len(eps), dtype=np.int64),
             strip_width=1.0,
-            two_dimensional=True,
         )

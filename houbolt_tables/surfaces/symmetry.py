@@ -1,11 +1,13 @@
 """Symmetry of motion about the plane y = 0, as Nastran's AERO card's ``SYMXZ``.
 
-A grid with a symmetry plane (``BoxGrid.symmetric``) holds the starboard half
-only; the port half moves either as the mirror image of the starboard half
-(symmetric: heave, pitch, wing bending) or as its negative (antisymmetric:
-roll). Matrices and modes on such a grid each hold one of the two, and they
-must agree. A full-span or two-dimensional grid holds every box, and its
-modes may move in any way: their symmetry is ``NONE``.
+A grid holds its symmetry (``BoxGrid.symmetry``). With a symmetry plane
+(``SYMMETRIC`` or ``ANTISYMMETRIC``) it holds the starboard half only, and the
+port half moves either as the mirror image of the starboard half (symmetric:
+heave, pitch, wing bending) or as its negative (antisymmetric: roll); matrices
+and modes on such a grid each hold one of the two, and they must agree. With
+``NONE`` the grid is the boxes as given and nothing else (a full span, an
+airfoil, or a half wing analysed without its image, Nastran's SYMXZ = 0), and
+its modes may move in any way.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ class Symmetry(enum.IntEnum):
     ANTISYMMETRIC = -1
     """Port half the negative mirror image (images of loads subtracted)."""
     NONE = 0
-    """No symmetry plane: a full-span or two-dimensional grid holds every box."""
+    """No symmetry plane: the boxes as given, without images."""
 
     @classmethod
     def of(cls, value: Symmetry | int, name: str = "symmetry") -> Symmetry:

@@ -147,4 +147,4 @@ def test_reprs_say_version_source_and_domain(ci_table_path, airfoil_ci_path, ci_
     table.kbar(1.0, 1, 0.2, 0.2)
     assert f"strips read 2 of {ci_spec.n_max + 1}" in repr(table)
     text = repr(load_airfoil_table(airfoil_ci_path))
-    assert "AirfoilKernelTable(version 1.0.0" in text and "kappa |x| <= 8" in text
+    assert "AirfoilKernelTable(version 1.0.0" in text and "omega/U |x| <= 8" in text

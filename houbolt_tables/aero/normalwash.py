@@ -330,7 +330,7 @@ def normalwash_matrix(
     if grid.two_dimensional:
         _check_airfoil_domain(table, grid, machs, ks, ref_chord)
         _warn_if_coarse(grid, machs, ks, ref_chord)
-        out = _airfoil_matrices(grid, table, machs, 2.0 * ks / ref_chord)
+        out = _airfoil_matrices(grid, table, machs, omega_over_u=2.0 * ks / ref_chord)
         return out[0, 0] if scalar else out
     lam = grid.strip_width
     kappas = 2.0 * ks * lam / ref_chord
@@ -381,17 +381,17 @@ def _airfoil_table(table: KernelTable) -> AirfoilKernelTable:
 
 
 def _airfoil_matrices(
-    grid: BoxGrid, table: KernelTable, machs: NDArray, kappas: NDArray
+    grid: BoxGrid, table: KernelTable, machs: NDArray, omega_over_u: NDArray
 ) -> NDArray[np.complex128]:
-    """Matrices of a two-dimensional grid, shape (len(machs), len(kappas), N, N)."""
+    """Matrices of a two-dimensional grid, shape (len(machs), len(omega_over_u), N, N)."""
     x = grid.downwash_points[:, 0, None] - grid.load_points[None, :, 0]
     xs, index = np.unique(x, return_inverse=True)
     weight = 0.5 * grid.chords[None, :]
-    out = np.empty((len(machs), len(kappas), grid.size, grid.size), dtype=complex)
+    out = np.empty((len(machs), len(omega_over_u), grid.size, grid.size), dtype=complex)
     for a, m in enumerate(machs):
-        for b, kappa in enumerate(kappas):
+        for b, nu in enumerate(omega_over_u):
             # Steady or incompressible: the closed form is the whole kernel.
-            exact = kappa == 0 or m == 0
-            f = singular_part(xs, kappa, m) if exact else _airfoil_table(table).kbar2d(xs, kappa, m)
+            exact = nu == 0 or m == 0
+            f = singular_part(xs, nu, m) if exact else _airfoil_table(table).kbar2d(xs, nu, m)
             out[a, b] = f[index.reshape(x.shape)] * weight
     return out

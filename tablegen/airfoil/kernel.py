@@ -193,14 +193,14 @@ def _cumulative(q: NDArray[np.float64], mach: float) -> NDArray[np.complex128]:
     return cumulative[np.searchsorted(edges, q)]
 
 
-def remainder_row(x: ArrayLike, kappa: float, mach: float) -> NDArray[np.complex128]:
-    """The remainder ``R(X)`` of the 2-D kernel along one row of fixed (kappa, M).
+def remainder_row(x: ArrayLike, omega_over_u: float, mach: float) -> NDArray[np.complex128]:
+    """The remainder ``R(X)`` of the 2-D kernel along one row of fixed (omega_over_u, M).
 
     Parameters
     ----------
     x : array_like
         Offsets X of the downwash point behind the load, nonzero, any order and sign.
-    kappa : float
+    omega_over_u : float
         ``omega / U`` in the inverse of the length unit of x, >= 0.
     mach : float
         Mach number, 0 <= M < 1.
@@ -208,50 +208,53 @@ def remainder_row(x: ArrayLike, kappa: float, mach: float) -> NDArray[np.complex
     Returns
     -------
     ndarray of complex
-        ``R = F2D - singular_part``, the shape of x; exactly zero if kappa = 0 or M = 0.
+        ``R = F2D - singular_part``, the shape of x; exactly zero if omega_over_u = 0 or M = 0.
         All values share one quadrature pass (see the module docstring).
 
     Raises
     ------
     ValueError
-        If an argument is NaN or infinite, x = 0, kappa < 0, M is outside [0, 1), or
-        kappa or M is not a scalar.
+        If an argument is NaN or infinite, x = 0, omega_over_u < 0, M is outside [0, 1), or
+        omega_over_u or M is not a scalar.
     """
     x = _validate.offsets(x)
-    if np.ndim(kappa) != 0 or np.ndim(mach) != 0:
-        raise ValueError("remainder_row takes scalar kappa and mach (see remainder)")
-    kappa = float(_validate.frequencies(kappa))
+    if np.ndim(omega_over_u) != 0 or np.ndim(mach) != 0:
+        raise ValueError("remainder_row takes scalar omega_over_u and mach (see remainder)")
+    omega_over_u = float(_validate.frequencies(omega_over_u, name="omega_over_u"))
     mach = float(_validate.machs(mach))
     out = np.zeros(x.shape, dtype=complex)
-    if kappa == 0.0 or mach == 0.0 or x.size == 0:
+    if omega_over_u == 0.0 or mach == 0.0 or x.size == 0:
         return out  # mu = 0: g is exactly (2/beta)/xi^2
     beta2 = 1.0 - mach * mach
     m = mach / beta2
-    q, inverse = np.unique(kappa * x.ravel(), return_inverse=True)
+    q, inverse = np.unique(omega_over_u * x.ravel(), return_inverse=True)
     j = _cumulative(q, mach)
     r = (-0.25j * np.sqrt(beta2) * m * m) * np.exp(-1j * q) * j
-    return kappa * r[inverse.ravel()].reshape(x.shape)
+    return omega_over_u * r[inverse.ravel()].reshape(x.shape)
 
 
-def remainder(x: ArrayLike, kappa: ArrayLike, mach: ArrayLike) -> NDArray[np.complex128]:
+def remainder(x: ArrayLike, omega_over_u: ArrayLike, mach: ArrayLike) -> NDArray[np.complex128]:
     """The remainder ``R(X)``, broadcasting like a numpy ufunc.
 
     Parameters
     ----------
-    x, kappa, mach : array_like
+    x, omega_over_u, mach : array_like
         As in :func:`remainder_row`, broadcast together.
 
     Returns
     -------
     ndarray of complex
-        ``R``, the broadcast shape; one :func:`remainder_row` pass per distinct (kappa, M).
+        ``R``, the broadcast shape; one :func:`remainder_row` pass per distinct (omega_over_u, M).
     """
     x = _validate.offsets(x)
-    kappa, mach = _validate.frequencies(kappa), _validate.machs(mach)
-    x, kappa, mach = np.broadcast_arrays(x, kappa, mach)
+    omega_over_u, mach = (
+        _validate.frequencies(omega_over_u, name="omega_over_u"),
+        _validate.machs(mach),
+    )
+    x, omega_over_u, mach = np.broadcast_arrays(x, omega_over_u, mach)
     out = np.empty(x.shape, dtype=complex)
     flat = out.reshape(-1)
-    keys = np.stack([kappa.ravel(), mach.ravel()], axis=-1)
+    keys = np.stack([omega_over_u.ravel(), mach.ravel()], axis=-1)
     rows, inverse = np.unique(keys, axis=0, return_inverse=True)
     inverse = inverse.ravel()
     xs = x.ravel()
@@ -261,14 +264,14 @@ def remainder(x: ArrayLike, kappa: ArrayLike, mach: ArrayLike) -> NDArray[np.com
     return out
 
 
-def kbar2d(x: ArrayLike, kappa: ArrayLike, mach: ArrayLike) -> NDArray[np.complex128]:
+def kbar2d(x: ArrayLike, omega_over_u: ArrayLike, mach: ArrayLike) -> NDArray[np.complex128]:
     """The compressible two-dimensional kernel F2D (Possio), per unit span.
 
     Parameters
     ----------
     x : array_like
         Offset of the downwash point behind the load (downstream positive), nonzero.
-    kappa : array_like
+    omega_over_u : array_like
         ``omega / U`` in the inverse of the length unit of x, >= 0.
     mach : array_like
         Mach number, 0 <= M < 1.
@@ -279,13 +282,16 @@ def kbar2d(x: ArrayLike, kappa: ArrayLike, mach: ArrayLike) -> NDArray[np.comple
         ``F2D = singular_part + remainder``, the broadcast shape of the inputs, in the
         inverse length unit (``rho U`` times the downwash of a unit load per unit span,
         Houbolt's sign). Steady it is ``-beta / (2 pi X)``; at M = 0 it is eq 67.
-        Accuracy about 1e-13 relative to ``|F2D| + kappa``.
+        Accuracy about 1e-13 relative to ``|F2D| + omega_over_u``.
 
     Raises
     ------
     ValueError
-        If an argument is NaN or infinite, x = 0, kappa < 0 or M is outside [0, 1).
+        If an argument is NaN or infinite, x = 0, omega_over_u < 0 or M is outside [0, 1).
     """
     x = _validate.offsets(x)
-    kappa, mach = _validate.frequencies(kappa), _validate.machs(mach)
-    return singular_part(x, kappa, mach) + remainder(x, kappa, mach)
+    omega_over_u, mach = (
+        _validate.frequencies(omega_over_u, name="omega_over_u"),
+        _validate.machs(mach),
+    )
+    return singular_part(x, omega_over_u, mach) + remainder(x, omega_over_u, mach)

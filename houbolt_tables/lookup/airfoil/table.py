@@ -18,7 +18,7 @@ __all__ = ["AirfoilKernelTable"]
 
 
 class AirfoilKernelTable(Table):
-    """The tabulated 2-D kernel ``F2D(X; kappa, M)`` per unit span.
+    """The tabulated 2-D kernel ``F2D(X; omega/U, M)`` per unit span.
 
     Parameters
     ----------
@@ -41,23 +41,26 @@ class AirfoilKernelTable(Table):
         d = self._domain
         return (
             f"AirfoilKernelTable(version {self.version} from {self.source}: "
-            f"kappa |x| <= {d['q'][1]:g}, M in [{d['mach'][0]:g}, {d['mach'][1]:g}])"
+            f"omega/U |x| <= {d['q'][1]:g}, M in [{d['mach'][0]:g}, {d['mach'][1]:g}])"
         )
 
     @property
     def domain(self) -> dict[str, tuple[float, float]]:
-        """Bounds of ``|q| = kappa |X|`` and of the Mach number."""
+        """Bounds of ``|q| = (omega/U) |X|`` and of the Mach number."""
         return dict(self._domain)
 
-    def kbar2d(self, x: ArrayLike, kappa: ArrayLike, mach: ArrayLike) -> NDArray[np.complex128]:
+    def kbar2d(
+        self, x: ArrayLike, omega_over_u: ArrayLike, mach: ArrayLike
+    ) -> NDArray[np.complex128]:
         """The 2-D kernel ``F2D`` per unit span by table lookup.
 
         Parameters
         ----------
         x : array_like
             Offset of the downwash point behind the load, nonzero (any length unit).
-        kappa : array_like
-            ``omega / U`` in the inverse unit, >= 0.
+        omega_over_u : array_like
+            ``omega / U`` in the inverse unit, >= 0 (in 3-D, ``kappa`` is
+            ``omega lambda / U``, dimensionless; here there is no strip width).
         mach : array_like
             0 <= M < 1, within :attr:`domain`.
 
@@ -65,23 +68,23 @@ class AirfoilKernelTable(Table):
         -------
         ndarray of complex
             Broadcast shape of the arguments; exact (closed form) at M = 0 and
-            kappa = 0.
+            omega_over_u = 0.
 
         Raises
         ------
         ValueError
-            For invalid arguments, or ``kappa |x|`` or M beyond :attr:`domain`
-            (never extrapolated).
+            For invalid arguments, or ``q = omega_over_u |x|`` or M beyond
+            :attr:`domain` (never extrapolated).
         """
         x = _validate.offsets(x)
-        kappa, mach = _validate.frequencies(kappa), _validate.machs(mach)
-        x, kappa, mach = np.broadcast_arrays(x, kappa, mach)
+        nu = _validate.frequencies(omega_over_u, name="omega_over_u")
+        x, nu, mach = np.broadcast_arrays(x, nu, _validate.machs(mach))
         shape = x.shape
-        x, kappa, mach = (a.ravel() for a in (x, kappa, mach))
-        q = kappa * x
-        self._refuse_outside("kappa |x|", np.abs(q), self._domain["q"])
+        x, nu, mach = (a.ravel() for a in (x, nu, mach))
+        q = nu * x
+        self._refuse_outside("omega_over_u |x|", np.abs(q), self._domain["q"])
         self._refuse_outside("mach", mach, self._domain["mach"])
-        out = singular_part(x, kappa, mach)
+        out = singular_part(x, nu, mach)
         table = (q != 0) & (mach > 0)
         if np.any(table):
             qt, mt = q[table], mach[table]

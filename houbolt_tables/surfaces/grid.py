@@ -5,10 +5,10 @@ Every box carries a concentrated load at its 1/4 chord and a downwash point at i
 (:mod:`houbolt_tables.surfaces.planform`).
 
 Coordinates: root of the planform at y = 0, leading edge of the root at
-x = 0, x downstream, y to starboard. Strip ``k`` (an integer, negative on the
-port side) has its centre at ``y = (k + 1/2) lambda``, so the strip offset of
+x = 0, x downstream, y to starboard. Strip ``s`` (an integer, negative on the
+port side) has its centre at ``y = (s + 1/2) lambda``, so the strip offset of
 two boxes is the difference of their strip indices, and the mirror image of
-strip ``k`` is strip ``-k - 1``.
+strip ``s`` is strip ``-s - 1``.
 """
 
 from __future__ import annotations
@@ -40,7 +40,8 @@ class BoxGrid:
     chords : ndarray, shape (N,)
         Box chordwise lengths (eps).
     strip : ndarray of int, shape (N,)
-        Strip index k, centre at ``y = (k + 1/2) strip_width``.
+        Strip index s, centre at ``y = (s + 1/2) strip_width`` (s, not k: k is the
+        reduced frequency).
     strip_width : float
         lambda, the common width of all strips.
     symmetry : Symmetry
@@ -117,14 +118,14 @@ class BoxGrid:
             i = _first(bad)
             raise ValueError(
                 f"BoxGrid strip[{i}] = {strip[i]:g} (box {i} of {n}): strip indices must be "
-                "whole numbers (strip k is centred at y = (k + 1/2) strip_width)"
+                "whole numbers (strip s is centred at y = (s + 1/2) strip_width)"
             )
         if self.symmetric and strip.min() < 0:
             i = _first(strip < 0)
             raise ValueError(
                 f"BoxGrid strip[{i}] = {strip[i]:g} on a grid with a symmetry plane "
                 f"(symmetry {self.symmetry.name}), which holds the starboard half only: "
-                "strips must be >= 0 (the image of strip k is strip -k - 1); use "
+                "strips must be >= 0 (the image of strip s is strip -s - 1); use "
                 "Symmetry.NONE for a full span"
             )
         width = self.strip_width

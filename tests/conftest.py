@@ -64,3 +64,16 @@ def airfoil_ci_path(tmp_path_factory) -> Path:
 
     spec = AirfoilTableSpec.ci()
     return generate_airfoil(spec, tmp_path_factory.mktemp("airfoil_ci") / spec.filename, n_jobs=2)
+
+
+@pytest.fixture(scope="session", params=["strip", "airfoil"])
+def table_kind(request):
+    """Each table kind in turn (``table_helpers.TableKind``): the session's small table of
+    that kind with its opener, probe points and lookup, for the tests that hold for
+    every kind (damaged files). ``indirect`` parametrization picks one kind."""
+    from table_helpers import table_kind
+
+    path = request.getfixturevalue(
+        "ci_table_path" if request.param == "strip" else "airfoil_ci_path"
+    )
+    return table_kind(request.param, path)

@@ -3,12 +3,10 @@ examples, and convergence to Theodorsen's exact oscillatory solution."""
 
 from __future__ import annotations
 
-import csv
-from pathlib import Path
-
 import numpy as np
 import pytest
-from reference_possio import theodorsen_loads
+from references import compare
+from references.possio import theodorsen_loads
 
 from houbolt_tables import (
     Airfoil,
@@ -20,8 +18,6 @@ from houbolt_tables import (
     solve,
 )
 from houbolt_tables.kernels.airfoil import incompressible, singular_part
-
-DATA = Path(__file__).parent / "data"
 
 
 @pytest.fixture(scope="module")
@@ -38,8 +34,7 @@ def theodorsen(k: float) -> tuple[complex, complex, complex, complex]:
 def possio_reference() -> list[dict]:
     """Rows of tests/data/possio_lift.csv (Galerkin solution of Possio's equation,
     tests/_precompute/possio_lift.py, about 1e-10 accurate)."""
-    with open(DATA / "possio_lift.csv") as f:
-        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+    return compare.read_rows("possio_lift.csv")
 
 
 def airfoil_loads(table, chordwise, k, mach=0.0):
@@ -118,8 +113,9 @@ def test_incompressible_kernel_is_eq_67():
     [(0.5, {4: 0.042, 16: 0.0096, 64: 0.0024}), (1.0, {4: 0.13, 16: 0.031, 64: 0.0078})],
 )
 def test_convergence_to_theodorsen_is_first_order(table, k, errors):
-    """Pitch about mid-chord: the relative CL error falls like 1/N (kernel-notes.md:
-    4.2 %, 0.96 %, 0.24 % at k = 0.5; 13 %, 3.1 %, 0.78 % at k = 1)."""
+    """Pitch about mid-chord: the relative CL error falls like 1/N (the design notes'
+    figures, reproduced here: 4.2 %, 0.96 %, 0.24 % at k = 0.5, as docs/theory.md,
+    section 9, states; 13 %, 3.1 %, 0.78 % at k = 1)."""
     exact = theodorsen(k)[0]
     for boxes, expected in errors.items():
         cl, _ = airfoil_loads(table, boxes, k)
@@ -130,7 +126,7 @@ def test_convergence_to_theodorsen_is_first_order(table, k, errors):
 @pytest.mark.parametrize("k", [0.25, 0.5, 1.0])
 def test_richardson_reaches_theodorsen(table, k):
     """``2 f(2N) - f(N)`` at N = 32 -> 64: within 1e-3 of Theodorsen for lift and
-    moment of both motions (kernel-notes: 1e-4 for pitch CL at k = 1)."""
+    moment of both motions (the design notes measured 1e-4 for pitch CL at k = 1)."""
     coarse, fine = airfoil_loads(table, 32, k), airfoil_loads(table, 64, k)
     exact = theodorsen(k)
     ours = (

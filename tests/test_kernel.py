@@ -2,8 +2,9 @@
 
 Expected values come from
 
-- the reference table of ``kernel-notes.md`` (two independent evaluations there);
-- ``tests/reference_kernels.py``: Landahl's form of the kernel, scipy tanh-sinh
+- nine reference values of the design notes, reproduced here (``NOTES_TABLE``: two
+  independent double-precision evaluations);
+- ``tests/references/kernels.py``: Landahl's form of the kernel, scipy tanh-sinh
   quadrature along a complex ray for I1, strip average as an integral over Y
   (the production code uses the even/odd xi-first form of eqs 55-62 with
   Gauss-Legendre panels);
@@ -19,44 +20,30 @@ Equation numbers refer to AFFDL-TR-69-2 (Houbolt 1969).
 
 from __future__ import annotations
 
-import csv
-import importlib.util
 import itertools
 import math
-import sys
-from pathlib import Path
 
 import mpmath
 import numpy as np
 import pytest
+from references import compare
+from references import kernels as ref
 from scipy import integrate
 
 from houbolt_tables import load_table
 from houbolt_tables.kernels.steady import steady_kbar
 from tablegen import kernel as tk
 
-
-def _load_reference():
-    """Import ``tests/reference_kernels.py`` whatever pytest's import mode is."""
-    path = Path(__file__).with_name("reference_kernels.py")
-    spec = importlib.util.spec_from_file_location("reference_kernels", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("reference_kernels", module)
-    spec.loader.exec_module(module)
-    return module
-
-
-ref = _load_reference()
-
-DATA_CSV = Path(__file__).parent / "data" / "kbar_mpmath.csv"
+DATA_CSV = compare.DATA / "kbar_mpmath.csv"
 
 # Tolerances of the API contract: |err| <= RTOL * |ref| + ATOL.
 RTOL_OFF = 1e-9  # n != 0
 RTOL_CENTRE = 1e-8  # n = 0
 ATOL = 1e-12
 
-# (X, n, kappa, M, F) from kernel-notes.md: two independent double-precision evaluations
-# agreeing to 3e-16, checked against mpmath to 1e-15.
+# (X, n, kappa, M, F): the nine reference values of the design notes, reproduced here. They
+# are two independent double-precision evaluations agreeing to 3e-16, checked against
+# mpmath to 1e-15 (the first nine rows of tests/data/kbar_mpmath.csv are these points).
 NOTES_TABLE = [
     (1.5, 0, 0.0, 0.0, -0.653837966880371 + 0j),
     (1.5, 0, 0.5, 0.0, -0.522264078704313 + 0.468780077420892j),
@@ -156,7 +143,8 @@ def _mp_cn(n, kappa):
 
 def _mp_steady_incompressible(x, n):
     """Steady M = 0 strip average, eqs 45 (n != 0) and 68 (n = 0) as printed (with the
-    radicals of the OCR slips of kernel-notes.md put right), at 20 digits:
+    misplaced radicals of the printed eq 68 put right: docs/theory.md, section 6), at 20
+    digits:
 
     n != 0: (1/4pi) [1/(n^2 - 1/4) + sqrt((n-1/2)^2 + X^2)/(X (n-1/2))
                      - sqrt((n+1/2)^2 + X^2)/(X (n+1/2))]
@@ -201,7 +189,7 @@ def _mp_point_kernel_eq42(x, y, kappa, mach):
 
 
 # --------------------------------------------------------------------------
-# 1. reference table of kernel-notes.md
+# 1. reference table of the design notes (NOTES_TABLE)
 # --------------------------------------------------------------------------
 
 
@@ -491,7 +479,8 @@ def test_wake_constant_off_centre_against_mpmath():
     [(0.05, 0.17, 2), (0.1, 0.6, 1), (0.2, 2, 0), (0.5, 9, 0), (1.0, 29, 0), (2.0, 84, 0)],
 )
 def test_wake_constant_errata_numbers(kappa, printed_percent, decimals, exact_c0):
-    """kernel-notes.md errata 2: the report's C_0 = -2/pi is off by the printed percentages.
+    """The design notes' erratum on eq 61b: the report's C_0 = -2/pi is off by the
+    percentages they print (docs/theory.md, section 5, tabulates both readings).
 
     The printed numbers are |C_0 - (-2/pi)| / (2/pi): measured against -2/pi. Measured
     against the exact |C_0| they would read 0.17, 0.6, 2, 9, 23 and 46 %.
@@ -634,22 +623,9 @@ def test_invalid_input_raises(func, good, name, value):
 # --------------------------------------------------------------------------
 
 
-def _read_mpmath_csv(path):
-    rows = []
-    with path.open(newline="") as handle:
-        for row in csv.reader(line for line in handle if not line.lstrip().startswith("#")):
-            if not row or not row[0].strip():
-                continue
-            try:
-                rows.append([float(v) for v in row[:6]])
-            except ValueError:  # a header line such as x,n,kappa,mach,re,im
-                continue
-    return np.array(rows)
-
-
 @pytest.mark.skipif(not DATA_CSV.exists(), reason=f"{DATA_CSV} not present (written separately)")
 def test_kbar_against_mpmath_file(record_property):
-    data = _read_mpmath_csv(DATA_CSV)
+    data = compare.read_columns(DATA_CSV, ("x", "n", "kappa", "mach", "re", "im"))
     assert data.ndim == 2 and data.shape[1] == 6 and len(data) > 0
     x, n, kappa, mach = data[:, 0], data[:, 1], data[:, 2], data[:, 3]
     assert np.all(n == np.round(n))

@@ -5,35 +5,35 @@ Expected values come from evaluations that share no code with it:
 - ``tests/data/possio_kernel_mpmath.csv``: mpmath at 30 digits straight from the
   definition, by two formulations that agree to 1e-24 or better
   (``tests/_precompute/possio_kernel_mpmath.py``);
-- the three values of ``kernel-notes.md`` (good to about 1.4e-10 only, see below);
+- three values of the design notes, reproduced here (``NOTES``: printed to 10 decimals,
+  good to about 1.4e-10 only, see below);
 - eq 67 (M = 0), written here with ``scipy.special.exp1``, and the steady closed form;
-- the three-dimensional point kernel of ``tests/reference_kernels.py`` (Landahl's form)
+- the three-dimensional point kernel of ``tests/references/kernels.py`` (Landahl's form)
   integrated over the whole span;
 - the exact wake limit ``-kappa/2`` (the Fourier transform of ``H1^(2)(mu|xi|)/|xi|``
   in closed form) and the leading far-field terms, stationary-phase-free endpoint
   asymptotics of the definition.
 
-Conventions: ``kernel-notes.md``; per unit span, X downstream positive,
+Conventions (``docs/theory.md``, section 9): per unit span, X downstream positive,
 ``kappa = omega / U``, time factor ``exp(+i omega t)``.
 """
 
 from __future__ import annotations
 
-import csv
-import importlib.util
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
+from references import compare
+from references import kernels as ref
 from scipy.special import exp1
 
 from tablegen.airfoil.kernel import kbar2d, remainder, remainder_row
 
-DATA_CSV = Path(__file__).parent / "data" / "possio_kernel_mpmath.csv"
+DATA_CSV = compare.DATA / "possio_kernel_mpmath.csv"
 
-# kernel-notes.md, (X, kappa, M) -> F2D, printed to 10 decimals.
+# Three values of the design notes, reproduced here: (X, kappa, M) -> F2D, printed to 10
+# decimals (the first three rows of tests/data/possio_kernel_mpmath.csv are these points).
 NOTES = [
     (1.7, 0.5, 0.7, -0.2103111453 + 0.1271059830j),
     (-0.625, 0.3, 0.8, 0.0402636869 - 0.0949008605j),
@@ -41,23 +41,10 @@ NOTES = [
 ]
 
 
-def _load_reference():
-    """Import ``tests/reference_kernels.py`` whatever pytest's import mode is."""
-    path = Path(__file__).with_name("reference_kernels.py")
-    spec = importlib.util.spec_from_file_location("reference_kernels", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("reference_kernels", module)
-    spec.loader.exec_module(module)
-    return module
-
-
 def _read_csv():
-    with DATA_CSV.open() as handle:
-        rows = list(csv.DictReader(line for line in handle if not line.startswith("#")))
-    x, kappa, mach = (np.array([float(r[c]) for r in rows]) for c in ("x", "kappa", "mach"))
-    value = np.array([complex(float(r["re"]), float(r["im"])) for r in rows])
-    relerr = np.array([float(r["relerr"]) for r in rows])
-    return x, kappa, mach, value, relerr
+    columns = ("x", "kappa", "mach", "re", "im", "relerr")
+    x, kappa, mach, re, im, relerr = compare.read_columns(DATA_CSV, columns).T
+    return x, kappa, mach, re + 1j * im, relerr
 
 
 def _eq67(x, kappa):
@@ -99,10 +86,10 @@ def test_mpmath_reference_values():
 
 
 def test_kernel_notes_values():
-    """The values of kernel-notes.md. They are printed to 10 decimals but their last
-    digit is off by up to 1.4e-10 (about 1.3 units): the mpmath CSV, this module and
-    the spanwise integral of the 3-D kernel all agree with one another to 1e-13 and
-    differ from them by that much. So: 2e-10 per component (not half a unit)."""
+    """The three values of the design notes (NOTES). They are printed to 10 decimals but
+    their last digit is off by up to 1.4e-10 (about 1.3 units): the mpmath CSV, this
+    module and the spanwise integral of the 3-D kernel all agree with one another to
+    1e-13 and differ from them by that much. So: 2e-10 per component (not half a unit)."""
     for x, kappa, mach, expected in NOTES:
         got = complex(kbar2d(x, kappa, mach))
         assert abs(got.real - expected.real) <= 2e-10, (x, kappa, mach, got)
@@ -112,7 +99,7 @@ def test_kernel_notes_values():
 @pytest.mark.parametrize(("x", "kappa", "mach"), [(1.7, 0.5, 0.7), (-0.625, 0.3, 0.8)])
 def test_spanwise_integral_of_point_kernel(x, kappa, mach):
     """F2D = FP Int F(X, Y) dY over the whole span, with the 3-D point kernel of
-    ``tests/reference_kernels.py`` (Landahl's form; nothing shared with this module).
+    ``tests/references/kernels.py`` (Landahl's form; nothing shared with this module).
 
     ``FP Int = Fbar_0 + 2 Int_{1/2}^inf F dY``: Fbar_0 is the reference strip average
     (its own finite part), and beyond Y = 1/2 the kernel oscillates like
@@ -120,7 +107,6 @@ def test_spanwise_integral_of_point_kernel(x, kappa, mach):
     0 beyond Y = 800) makes the truncated integral converge faster than any power of
     the window length (measured 2e-13; 1e-9 asserted).
     """
-    ref = _load_reference()
     centre = complex(ref.strip_kernel(x, 0, kappa, mach))
     y_a, y_b, panel = 40.0, 800.0, 4.0
     nodes, weights = np.polynomial.legendre.leggauss(24)

@@ -1,4 +1,4 @@
-"""Tests of the 2-D oscillating-airfoil reference itself (``tests/reference_possio.py``).
+"""Tests of the 2-D oscillating-airfoil reference itself (``tests/references/possio.py``).
 
 That module is what the box-method loads are compared with, so these tests check it
 against things that do not come from it: Theodorsen's closed form and the classical
@@ -10,40 +10,20 @@ loads converge in the number of pressure modes.
 
 from __future__ import annotations
 
-import csv
-import importlib.util
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
+from references import compare
+from references import possio as rp
+from references.compare import relerr as _relerr
 
-
-def _load_reference():
-    """Import ``tests/reference_possio.py`` whatever pytest's import mode is."""
-    path = Path(__file__).with_name("reference_possio.py")
-    spec = importlib.util.spec_from_file_location("reference_possio", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("reference_possio", module)
-    spec.loader.exec_module(module)
-    return module
-
-
-rp = _load_reference()
-
-DATA_CSV = Path(__file__).parent / "data" / "possio_lift.csv"
+DATA_CSV = compare.DATA / "possio_lift.csv"
 needs_csv = pytest.mark.skipif(not DATA_CSV.exists(), reason=f"{DATA_CSV} not written yet")
 # cheaper than the stored run (N = 24, alpha_max = 16000), still converged to ~1e-9
 FAST = {"alpha_max": 8000.0}
 
 
-def _relerr(a: complex, b: complex) -> float:
-    return abs(a - b) / abs(b)
-
-
 def _read_csv() -> list[dict[str, str]]:
-    with DATA_CSV.open() as fh:
-        return list(csv.DictReader(line for line in fh if not line.startswith("#")))
+    return compare.read_rows(DATA_CSV)
 
 
 @pytest.mark.parametrize(

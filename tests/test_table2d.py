@@ -1,19 +1,17 @@
 """The 2-D (Possio) kernel table: lookup accuracy against the direct kernel, exact
-closed forms where they apply, domain and argument checks, damaged files, and how
-a 3-D table finds it."""
+closed forms where they apply, domain and argument checks, and how a 3-D table finds
+it. Damaged files of both table kinds: ``test_table_damage.py``."""
 
 from __future__ import annotations
 
 import json
-import shutil
 import subprocess
 import sys
 
-import h5py
 import numpy as np
 import pytest
 
-from houbolt_tables import TableFormatError, TableNotFoundError, load_table
+from houbolt_tables import load_table
 from houbolt_tables.kernels.airfoil import singular_part
 from houbolt_tables.lookup.shipped import DEFAULT_TABLE_2D, load_airfoil_table
 from tablegen.airfoil.generate import random_points, relative_error
@@ -77,38 +75,18 @@ def test_broadcasting(shipped2d):
 @pytest.mark.parametrize(
     ("args", "words"),
     [
-        ((1.0, 40.0, 0.5), "kappa |x|"),
-        ((-20.0, 2.0, 0.5), "kappa |x|"),
+        ((1.0, 40.0, 0.5), "omega_over_u |x|"),
+        ((-20.0, 2.0, 0.5), "omega_over_u |x|"),
         ((1.0, 0.5, 0.95), "mach"),
         ((0.0, 0.5, 0.5), "nonzero"),
         ((np.nan, 0.5, 0.5), "finite"),
-        ((1.0, -0.5, 0.5), "kappa"),
+        ((1.0, -0.5, 0.5), "omega_over_u must be >= 0"),
         ((1.0, 0.5, 1.0), "subsonic"),
     ],
 )
 def test_bad_input(shipped2d, args, words):
     with pytest.raises(ValueError, match=words.replace("|", r"\|")):
         shipped2d.kbar2d(*args)
-
-
-def test_damaged_and_foreign_files(airfoil_ci_path, ci_table_path, tmp_path):
-    copy = tmp_path / "damaged.h5"
-    shutil.copyfile(airfoil_ci_path, copy)
-    with h5py.File(copy, "r+") as f:
-        f["t_imag"][0, 3, 5] += 1e-3
-    with pytest.raises(TableFormatError, match="checksum mismatch in dataset 't_imag'"):
-        load_airfoil_table(copy)
-    with pytest.raises(TableFormatError, match="houbolt-kbar2d-table"):
-        load_airfoil_table(ci_table_path)  # a 3-D table is not a 2-D one
-    with pytest.raises(TableFormatError, match="houbolt-kbar-table"):
-        load_table(airfoil_ci_path)  # nor the other way round
-    shutil.copyfile(airfoil_ci_path, copy)
-    with h5py.File(copy, "r+") as f:
-        f.attrs["format_version"] = np.bytes_(b"2.0.0")
-    with pytest.raises(TableFormatError, match=r"format version 2\.0\.0"):
-        load_airfoil_table(copy)
-    with pytest.raises(TableNotFoundError):
-        load_airfoil_table(tmp_path / "missing.h5")
 
 
 def test_the_2d_table_is_paired_explicitly(ci_table_path, airfoil_ci_path):

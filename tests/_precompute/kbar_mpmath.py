@@ -1,7 +1,7 @@
 """High-precision reference values of Houbolt's strip-averaged kernel.
 
 Computes ``F = rho U lambda^2 Kbar`` (the project's canonical nondimensional
-strip-averaged kernel, conventions of the shared reference notes ``kernel-notes.md``) at a
+strip-averaged kernel, conventions of ``docs/theory.md``, section 1) at a
 fixed list of points with mpmath and writes them to ``tests/data/kbar_mpmath.csv``.  It is
 an independent check of the double-precision kernel in ``tablegen/strip/kernel.py``: it shares no
 code with it, does not import it, and uses a different formulation (the Landahl form of the
@@ -27,7 +27,7 @@ At ``kappa = 0``, ``J`` has the closed form ``1 - a / sqrt(1 + a^2)``.
 
 Strip average.  ``Qs = 1 + X/R`` is the steady (``kappa = 0``) value of ``Q`` for any
 ``M``, with the closed-form strip integral ``S_n`` (``G(n+1/2) - G(n-1/2)`` for
-``n != 0``, ``2 G(1/2)`` for ``n = 0``; ``G`` as in kernel-notes.md; evaluated in a
+``n != 0``, ``2 G(1/2)`` for ``n = 0``; ``G`` as in ``docs/theory.md``, section 6; evaluated in a
 rearranged form that does not cancel, see :func:`steady_strip`).  Then::
 
     Fbar_n = e^{-i kappa X} [ S_n + Int_band D(Y) / (4 pi Y^2) dY ],   D = Q - Qs.
@@ -50,7 +50,7 @@ runs differ in rounding and in every discretisation.  ``relerr_est`` is
 ``|F_30 - F_40| / |F_40|``, an estimate of the error of the 30-digit value and so a
 conservative bound for the stored one.  The script also asserts:
 
-* the nine reference rows of kernel-notes.md to 1e-13 relative;
+* the nine reference values of the design notes (``NOTES_TABLE``) to 1e-13 relative;
 * ``kappa = 0`` points against the steady closed form (the literal ``G`` difference,
   at 30 extra digits) to 1e-25: the full quadrature path runs, so this checks the Landahl
   algebra, whose ``D`` must vanish; and the rearranged ``S_n`` against the literal form
@@ -123,7 +123,7 @@ TS_STEP = 0.5  # tanh-sinh step, in units of pi^2 / ((dps + 6) ln 10)
 
 # (X, n, kappa, M); every input is the double written here.
 POINTS = [
-    # the nine rows of the kernel-notes reference table
+    # the nine points of NOTES_TABLE
     (1.5, 0, 0.0, 0.0),
     (1.5, 0, 0.5, 0.0),
     (-1.5, 0, 0.5, 0.5),
@@ -179,7 +179,8 @@ POINTS = [
     (-7.0, 5, 0.0, 0.9),
 ]
 
-# kernel-notes.md reference table: (X, n, kappa, M) -> F
+# The nine reference values of the design notes, reproduced here (two independent
+# double-precision evaluations): (X, n, kappa, M) -> F
 NOTES_TABLE = {
     (1.5, 0, 0.0, 0.0): complex(-0.653837966880371, 0.0),
     (1.5, 0, 0.5, 0.0): complex(-0.522264078704313, 0.468780077420892),
@@ -463,7 +464,7 @@ def steady_strip(x, n, mach):
 
 
 def steady_strip_g(x, n, mach):
-    """``S_n`` as the literal ``G`` difference of kernel-notes.md, 30 digits extra precision.
+    """``S_n`` as the literal ``G`` difference (docs/theory.md, section 6), 30 extra digits.
 
     An independent expression for checking :func:`steady_strip` and the ``kappa = 0`` points.
 
@@ -665,7 +666,7 @@ def _write_csv(results, seconds):
     today = datetime.date.today().isoformat()
     lines = [
         "# Houbolt strip-averaged kernel F = rho U lambda^2 Kbar (AFFDL-TR-69-2 eq. 44;",
-        "# Hadamard finite part for n = 0), conventions of kernel-notes.md: x = X,",
+        "# Hadamard finite part for n = 0), conventions of docs/theory.md: x = X,",
         "# n = strip offset, kappa = omega lambda / U, mach = M; inputs are the doubles",
         "# these decimal strings denote.",
         "# written by tests/_precompute/kbar_mpmath.py (Landahl form, mpmath quadrature)",

@@ -1,8 +1,7 @@
 """High-precision reference values of the compressible two-dimensional (Possio) kernel.
 
-Computes ``F2D(X)`` (per unit span; conventions of the shared reference notes
-``kernel-notes.md``, section "Compressible (Possio) two-dimensional kernel") at a fixed
-list of points with mpmath and writes them to ``tests/data/possio_kernel_mpmath.csv``. It
+Computes ``F2D(X)`` (per unit span; conventions of ``docs/theory.md``, section 9) at a
+fixed list of points with mpmath and writes them to ``tests/data/possio_kernel_mpmath.csv``. It
 is an independent check of ``tablegen/airfoil/kernel.py``: it does not import it or
 ``houbolt_tables``, and uses mpmath's own Hankel functions, exponential integral and
 quadrature throughout.
@@ -51,7 +50,7 @@ tanh-sinh, cut at powers of 2 of their decay length.
 
 The script also asserts ``relerr < 1e-24`` at every point (measured: 1e-31 to 6e-29,
 the larger ones upstream where ``|F2D|`` is small beside the pieces it is made of) and
-the three reference values of kernel-notes.md to 2e-10 per component: they are printed
+the three reference values of the design notes (``NOTES``) to 2e-10 per component: they are printed
 to 10 decimals, but their last digit is off by up to 1.4e-10.
 
 Runtime: 10 to 18 minutes on the 2-core development machine (1077 s measured while
@@ -86,7 +85,7 @@ _GAUSS = GaussLegendre(mp)
 # (X, kappa, M); every input is the double written here. q = kappa X spans -30..30,
 # plus the corners |q| = 1e-5 and 64.
 POINTS = [
-    # the three values of kernel-notes.md
+    # the three points of NOTES
     (1.7, 0.5, 0.7),
     (-0.625, 0.3, 0.8),
     (0.125, 1.0, 0.3),
@@ -128,7 +127,8 @@ POINTS = [
     (-1e-5, 20.0, 0.3),
 ]
 
-# kernel-notes.md: (X, kappa, M) -> F2D, printed to 10 decimals
+# Three values of the design notes, reproduced here: (X, kappa, M) -> F2D, printed to 10
+# decimals
 NOTES = {
     (1.7, 0.5, 0.7): mp.mpc("-0.2103111453", "0.1271059830"),
     (-0.625, 0.3, 0.8): mp.mpc("0.0402636869", "-0.0949008605"),
@@ -271,9 +271,9 @@ def _task(point):
 
 
 def _check(results):
-    """The kernel-notes values, and the A/B agreement everywhere.
+    """The design notes' values (NOTES), and the A/B agreement everywhere.
 
-    The kernel-notes values are printed to 10 decimals but are off by up to 1.4e-10
+    The design notes' values are printed to 10 decimals but are off by up to 1.4e-10
     in the last one (about 1.3 units: both formulations here, and the double-precision
     code, agree with each other to 1e-17 and differ from them by that much), so they
     are checked to 2e-10 per component, not to half a unit.
@@ -290,7 +290,7 @@ def _write_csv(results, seconds):
     today = datetime.date.today().isoformat()
     lines = [
         "# Compressible (Possio) two-dimensional kernel F2D per unit span, conventions of",
-        "# kernel-notes.md: x = X (downstream positive, any length unit), kappa = omega / U",
+        "# docs/theory.md: x = X (downstream positive, any length unit), kappa = omega / U",
         "# in the inverse unit, mach = M; inputs are the doubles these decimal strings denote.",
         "# written by tests/_precompute/possio_kernel_mpmath.py (mpmath Hankel functions and",
         f"# quadrature from the definition); values at mpmath dps {DPS}; relerr = |F_A - F_B|",

@@ -4,7 +4,7 @@ Computes the complex lift coefficient ``CL`` and mid-chord moment coefficient ``
 rigid airfoil in heave (``Z = b``, ``h / b = 1``) and in pitch about mid-chord
 (``Z = -(x - c/2)``, nose-up ``alpha = 1``) for ``M`` in (0, 0.3, 0.5, 0.7, 0.8) and
 ``k = omega b / U`` in (0.1, 0.25, 0.5, 1.0), and writes them to
-``tests/data/possio_lift.csv``.  Conventions (those of ``tests/reference_possio.py``):
+``tests/data/possio_lift.csv``.  Conventions (those of ``tests/references/possio.py``):
 ``c = 1``, leading edge at ``x = 0``, time factor ``exp(+i omega t)``,
 ``w / U = dZ/dx + i (2k/c) Z``, ``dCp`` positive up, ``CL = (1/c) Int dCp dx``,
 ``CM = (1/c^2) Int dCp (c/2 - x) dx`` (nose up).
@@ -15,7 +15,7 @@ It is the independent reference for the box-method loads: it does not import
 Method
 ------
 Possio's integral equation solved by Galerkin's method in Fourier space
-(``tests/reference_possio.py`` gives the derivation): the kernel transform is algebraic,
+(``tests/references/possio.py`` gives the derivation): the kernel transform is algebraic,
 ``i gamma / (2 (alpha + k))`` with ``gamma^2 = alpha^2 - M^2 (alpha + k)^2`` and the causal
 branch; pressure modes ``cot(theta/2)`` (Kutta condition) and ``sin(n theta)``, n = 1..N,
 with Bessel-function transforms; test weights ``sin(theta) sin(m theta)``, m = 1..N+1.  The
@@ -53,25 +53,32 @@ The script also asserts, beside ``relerr_est < 1e-8`` everywhere:
 Runtime: about 2.5 minutes (148 s measured) on the 2-core development machine, 2 worker
 processes; the x-space check takes about half of it.
 
-Run ``python tests/_precompute/possio_lift.py`` from the repository root; it overwrites
+Run ``PYTHONPATH=tests python tests/_precompute/possio_lift.py`` from the repository root
+(``tests/`` on the path, as pytest has it, for the ``references`` package); it overwrites
 ``tests/data/possio_lift.csv`` and prints a summary.  Needs numpy and scipy.
 """
 
 from __future__ import annotations
 
 import datetime
-import importlib.util
 import itertools
 import os
-import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
-from pathlib import Path
 
 import numpy as np
 
-TESTS = Path(__file__).resolve().parents[1]
-OUTFILE = TESTS / "data" / "possio_lift.csv"
+try:
+    from references import compare
+    from references import possio as rp
+    from references.compare import relerr as _relerr
+except ModuleNotFoundError as exc:  # started without tests/ on the path
+    raise SystemExit(
+        "the references package is not importable: run "
+        "`PYTHONPATH=tests python tests/_precompute/possio_lift.py` from the repository root"
+    ) from exc
+
+OUTFILE = compare.DATA / "possio_lift.csv"
 
 MACHS = (0.0, 0.3, 0.5, 0.7, 0.8)
 KS = (0.1, 0.25, 0.5, 1.0)
@@ -86,23 +93,6 @@ DIGITS = 13
 XSPACE_CASES = ((0.7, 0.5), (0.8, 1.0))
 XSPACE_THETAS = (0.7, 1.9, 2.8)
 KERNEL_POINTS = (-1.0, -0.3, -1e-3, 1e-3, 0.2, 1.0)
-
-
-def _load_reference():
-    """Import ``tests/reference_possio.py`` (the tests folder is not a package)."""
-    path = TESTS / "reference_possio.py"
-    spec = importlib.util.spec_from_file_location("reference_possio", path)
-    module = importlib.util.module_from_spec(spec)
-    sys.modules.setdefault("reference_possio", module)
-    spec.loader.exec_module(module)
-    return module
-
-
-rp = _load_reference()
-
-
-def _relerr(a: complex, b: complex) -> float:
-    return abs(a - b) / abs(b)
 
 
 def _case(args: tuple[float, float]) -> dict:

@@ -9,7 +9,7 @@ integrals are done by scipy's adaptive tanh-sinh quadrature
 (``scipy.integrate.tanhsinh``, vectorized over points, with its own error
 control), not by fixed Gauss-Legendre panels.
 
-Conventions are those of ``kernel-notes.md``: lengths in strip widths,
+Conventions are those of ``docs/theory.md`` (section 1): lengths in strip widths,
 ``X`` downstream positive, ``kappa = omega lambda / U``, ``beta^2 = 1 - M^2``,
 time factor ``exp(+i omega t)``, value ``F = rho U lambda^2 Kbar``.
 
@@ -50,10 +50,11 @@ logarithmic singularity at Y = 0, removed by the substitution ``Y = s^4/2``.
 Accuracy: about 1e-14 relative typically and 1e-12 at worst over
 0.01 <= |X| <= 128, |n| <= 128, kappa <= 4, M <= 0.95 (strip tolerance 3e-13;
 at the far corners the phase ``kappa (M R - X) / beta^2``, up to ~1e3 rad, is
-itself only good to ~1e-13 in double precision). Checked against the
-reference table of ``kernel-notes.md`` (<= 9e-15), against the point kernel
-of eq 42 integrated in xi by mpmath at 20-25 digits (<= 2e-13, and strip
-averages of it at 1e-14), against an adaptive Gauss-Kronrod (QUADPACK)
+itself only good to ~1e-13 in double precision). Checked against the nine
+reference values of the design notes (``NOTES_TABLE`` of ``tests/test_kernel.py``:
+two independent double-precision evaluations, reproduced there; <= 9e-15), against
+the point kernel of eq 42 integrated in xi by mpmath at 20-25 digits (<= 2e-13, and
+strip averages of it at 1e-14), against an adaptive Gauss-Kronrod (QUADPACK)
 version of the same formulas, and through the M = 0 spanwise sum rule
 against the two-dimensional kernel of eq 67 (<= 1e-14).
 

@@ -3,7 +3,7 @@ the names of custom tables.
 
 Comparing two runs of the generator is the point of the first three groups
 (builds that must agree byte for byte); the values of the table themselves are
-checked against the direct kernel in ``test_table.py``.
+checked against the direct kernel in ``test_table_lookup.py``.
 """
 
 from __future__ import annotations

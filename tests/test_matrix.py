@@ -3,7 +3,7 @@
 panelaero's vortex lattice is the steady limit of the same normalwash form, so steady
 matrices must agree entry by entry; its quartic doublet lattice approximates the kernel
 spanwise, so oscillatory matrices agree off the load strip and differ on it by about
-1 % (the doublet lattice's spanwise fit is the one in error there: kernel-notes.md).
+1 % (the doublet lattice's spanwise fit is the one in error there: docs/theory.md §7).
 """
 
 from __future__ import annotations

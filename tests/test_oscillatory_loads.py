@@ -132,7 +132,7 @@ def test_agrees_with_the_doublet_lattice(results, n):
 
 def test_the_two_codes_meet_as_the_strips_narrow(results):
     """The codes differ on the load strip, where the doublet lattice fits the kernel across
-    the strip by a polynomial (kernel-notes.md); the fit's error falls with the strip
+    the strip by a polynomial (docs/theory.md §7); the fit's error falls with the strip
     reduced frequency 2 k lambda / c, so the difference falls with the strip width."""
     first, last = (np.abs(results[n][0] - results[n][1]) / np.abs(results[n][1]) for n in (8, 32))
     # Measured: 3.4 to 3.6 times smaller on 32 x 32 than on 8 x 8 (first order: 4).
@@ -141,7 +141,7 @@ def test_the_two_codes_meet_as_the_strips_narrow(results):
 
 def test_converges_at_first_order(results):
     """Halving the boxes roughly halves the change: first order in the box size, as
-    Scheme I is (kernel-notes.md), and small by the finest grid."""
+    Scheme I is (docs/theory.md §7), and small by the finest grid."""
     change = [results[b][0] - results[a][0] for a, b in itertools.pairwise(BOXES)]
     ratio = np.abs(change[0]) / np.abs(change[1])
     # Measured (CL heave, CL pitch, CM heave, CM pitch): 1.78, 1.63, 1.99, 2.52; second

@@ -27,6 +27,7 @@ _NAMED_SPECS = kinds.named_specs()
 #: table_version is) cannot collide with one, and says "not a release".
 CUSTOM_VERSION = "0.0.0"
 
+
 def _spec(text: str) -> JsonSpec:
     """The named spec ``text``, or the spec in the JSON file ``text``.
 

@@ -1,0 +1,928 @@
+"""The validation cases: each a function of the kernel table that returns numbers.
+
+No plotting and no files: every function returns a dict of plain values and numpy arrays,
+what :mod:`.plots` draws and :mod:`.report` writes. The figure cases (one per figure)
+also return the curves their figure shows.
+"""
+
+from __future__ import annotations
+
+import csv
+import time
+import warnings
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+from scipy import special
+
+from houbolt_tables import (
+    Airfoil,
+    KernelTable,
+    Planform,
+    lift_coefficient,
+    moment_coefficient,
+    normalwash_matrix,
+    richardson,
+    rigid_modes,
+    solve,
+)
+
+from .section7 import BOX, BOX_MISPRINTS, STRIP, STRIP_ROW_HIGH, K
+from .wings import SIZES, WINGS
+
+#: The error metric of the table against the direct kernel.
+METRIC = "|F_table - F| / (|F| + 0.01)"
+#: The table's target accuracy, outlined on the error map.
+THRESHOLD = 1e-5
+#: The Galerkin solution of Possio's equation, kept with the tests' reference data.
+POSSIO_LIFT = Path(__file__).resolve().parents[2] / "tests" / "data" / "possio_lift.csv"
+
+
+def _metric(table_value: np.ndarray, direct: np.ndarray) -> np.ndarray:
+    return np.abs(table_value - direct) / (np.abs(direct) + 0.01)
+
+
+# --------------------------------------------------------------------------------------
+# 1. The kernel
+# --------------------------------------------------------------------------------------
+
+
+def kernel(
+    table: KernelTable,
+    *,
+    cases: tuple[tuple[float, float], ...] = ((0.5, 0.5), (1.5, 0.8)),
+    strips: tuple[int, ...] = (0, 1, 3),
+    line_points: int = 400,
+    marker_points: int = 10,
+) -> dict:
+    """F_n(X) by direct quadrature (dense, the lines of figure 1) and by table lookup
+    (sparse, its markers) for each strip offset n and (kappa, M) of ``cases``.
+
+    Parameters
+    ----------
+    table : KernelTable
+        The kernel table.
+    cases : tuple of (kappa, M)
+        The figure's columns.
+    strips : tuple of int
+        The strip offsets n, the figure's rows.
+    line_points, marker_points : int
+        Points of the direct curve (both signs of X) and tabulated points per sign.
+
+    Returns
+    -------
+    dict
+        ``panels`` (one per (case, n): ``kappa``, ``mach``, ``n``, ``x_line``,
+        ``f_line``, ``x_mark``, ``f_mark``), ``cases``, ``strips``, ``x_min`` and
+        ``worst``, the worst marker against the direct kernel at the same X (the
+        bridge's X = 0 marker, where the direct kernel is not defined, left out).
+    """
+    from tablegen.kernel import kbar_row
+
+    x_min = table.domain["x"][0]
+    worst = 0.0
+    panels = []
+    for kappa, mach in cases:
+        for n in strips:
+            near = 0.01 if n == 0 else 1e-3  # n = 0 is singular at X = 0
+            side = np.geomspace(near, 8.0, line_points // 2)
+            x_line = np.concatenate([-side[::-1], side])
+            f_line = kbar_row(x_line, n, kappa, mach)
+            side = np.geomspace(x_min, 8.0, marker_points)
+            x_mark = np.concatenate([-side[::-1], side])
+            if n > 0:  # the bridge through X = 0
+                x_mark = np.sort(np.concatenate([x_mark, [-0.025, 0.0, 0.025]]))
+            f_mark = table.kbar(x_mark, n, kappa, mach)
+            check = x_mark != 0
+            direct = kbar_row(x_mark[check], n, kappa, mach)
+            worst = max(worst, _metric(f_mark[check], direct).max())
+            panels.append(
+                {
+                    "kappa": kappa,
+                    "mach": mach,
+                    "n": n,
+                    "x_line": x_line,
+                    "f_line": f_line,
+                    "x_mark": x_mark,
+                    "f_mark": f_mark,
+                }
+            )
+    return {
+        "panels": panels,
+        "cases": cases,
+        "strips": strips,
+        "x_min": x_min,
+        "worst": float(worst),
+    }
+
+
+# --------------------------------------------------------------------------------------
+# 2. Interpolation error of the 3-D table
+# --------------------------------------------------------------------------------------
+
+
+def table_error(
+    table: KernelTable,
+    *,
+    x_cells: int = 40,
+    kappa_cells: int = 30,
+    bridge_cells: int = 10,
+    rows_per_cell: int = 16,
+    points_per_cell: int = 2,
+    seed: int = 0,
+) -> dict:
+    """Worst table error per (log|X|, kappa) cell over random (n, M), X < 0, X > 0 and
+    the bridge.
+
+    Each kappa cell gets ``rows_per_cell`` random (kappa, n, M) rows (kappa uniform in
+    the cell, n log-uniform over 0..n_max so that the near strips, where the kernel
+    varies fastest, are well sampled, M uniform); each row holds ``points_per_cell``
+    random X in every log|X| cell of both signs (and in every bridge cell, for n >= 1),
+    all evaluated by one quadrature (``tablegen.kernel.kbar_row``).
+
+    Parameters
+    ----------
+    table : KernelTable
+        The 3-D kernel table.
+    x_cells, kappa_cells, bridge_cells : int
+        Cells of the map along log|X| (per sign), kappa and the bridge.
+    rows_per_cell, points_per_cell : int
+        Random rows per kappa cell, random X per cell and row.
+    seed : int
+        Seed of the random sample.
+
+    Returns
+    -------
+    dict
+        ``maps`` (worst error per cell: ``neg``, ``pos``, ``bridge``, kappa cells by X
+        cells), their cell edges ``x_edges``, ``kappa_edges``, ``bridge_edges``, and the
+        summary numbers of the report.
+    """
+    from tablegen.kernel import kbar_row
+
+    rng = np.random.default_rng(seed)
+    dom = table.domain
+    (x_lo, x_hi), (_, n_max), (k_lo, k_hi), (_, m_hi) = (
+        dom["x"],
+        dom["n"],
+        dom["kappa"],
+        dom["mach"],
+    )
+    bridge = dom.get("x_bridge", (0.0, 0.0))[1]
+    u_edges = np.linspace(np.log(x_lo), np.log(x_hi), x_cells + 1)
+    k_edges = np.linspace(k_lo, k_hi, kappa_cells + 1)
+    b_edges = np.linspace(-bridge, bridge, bridge_cells + 1)
+    worst = {
+        "neg": np.zeros((kappa_cells, x_cells)),
+        "pos": np.zeros((kappa_cells, x_cells)),
+        "bridge": np.zeros((kappa_cells, bridge_cells)),
+    }
+    points = 0
+    top = (0.0, None)  # worst error and its (X, n, kappa, M)
+    cell = np.repeat(np.arange(x_cells), points_per_cell)
+    bcell = np.repeat(np.arange(bridge_cells), points_per_cell)
+    for j in range(kappa_cells):
+        for _ in range(rows_per_cell):
+            kappa = rng.uniform(k_edges[j], k_edges[j + 1])
+            n = int(np.floor(np.exp(rng.uniform(0.0, np.log(n_max + 1.0))))) - 1
+            mach = rng.uniform(0.0, m_hi)
+            ax = np.exp(rng.uniform(u_edges[cell], u_edges[cell + 1]))
+            xb = rng.uniform(b_edges[bcell], b_edges[bcell + 1]) if n > 0 and bridge else []
+            x = np.concatenate([-ax, ax, xb])
+            err = _metric(table.kbar(x, n, kappa, mach), kbar_row(x, n, kappa, mach))
+            points += len(x)
+            if err.max() > top[0]:
+                top = (float(err.max()), (float(x[err.argmax()]), n, kappa, mach))
+            m = len(ax)
+            np.maximum.at(worst["neg"][j], cell, err[:m])
+            np.maximum.at(worst["pos"][j], cell, err[m : 2 * m])
+            if len(xb):
+                np.maximum.at(worst["bridge"][j], bcell, err[2 * m :])
+
+    x_edges = np.exp(u_edges)
+    log_axis = max(worst["neg"].max(), worst["pos"].max())
+    cells = worst["neg"].size + worst["pos"].size + worst["bridge"].size
+    above = sum(int((w > THRESHOLD).sum()) for w in worst.values())
+    # Where the cells above the threshold are: downstream X and kappa ranges (cell edges).
+    hot = np.argwhere(worst["pos"] > THRESHOLD)
+    where = None
+    if len(hot):
+        where = {
+            "x": (float(x_edges[hot[:, 1].min()]), float(x_edges[hot[:, 1].max() + 1])),
+            "kappa": (float(k_edges[hot[:, 0].min()]), float(k_edges[hot[:, 0].max() + 1])),
+            "elsewhere": int(above - len(hot)),
+        }
+    return {
+        "maps": worst,
+        "x_edges": x_edges,
+        "kappa_edges": k_edges,
+        "bridge_edges": b_edges,
+        "points": points,
+        "rows": kappa_cells * rows_per_cell,
+        "cells": f"{x_cells} x {kappa_cells} per sign, {bridge_cells} x {kappa_cells} bridge",
+        "worst_log_axis": float(log_axis),
+        "worst_bridge": float(worst["bridge"].max()),
+        "worst_upstream": float(worst["neg"].max()),
+        "worst_downstream": float(worst["pos"].max()),
+        "median_cell": float(np.median(np.concatenate([w.ravel() for w in worst.values()]))),
+        "cells_above": above,
+        "cells_total": cells,
+        "above_where": where,
+        "worst_point": top[1],
+        "lowest_row": {
+            "kappa": float(k_edges[1]),
+            "median": float(np.median(np.concatenate([w[0] for w in worst.values()]))),
+            "others": float(np.median(np.concatenate([w[1:].ravel() for w in worst.values()]))),
+        },
+    }
+
+
+def table_edge_scan(
+    table: KernelTable,
+    *,
+    kappas: tuple[float, ...] = (0.0, 0.5, 1.0, 1.5, 2.0),
+    machs: tuple[float, ...] = (0.0, 0.15, 0.3, 0.45, 0.6, 0.9),
+    strips: tuple[int, ...] = tuple(range(9)),
+    points: int = 1500,
+) -> dict:
+    """The table's error on a dense X grid along rows of the near strips at the edges
+    and middle of the (kappa, M) domain, where random samples are sparse.
+
+    Parameters
+    ----------
+    table : KernelTable
+        The 3-D kernel table.
+    kappas, machs, strips : tuple
+        The rows: every (kappa, M, n).
+    points : int
+        Log-spaced |X| per sign (and 50 bridge points for n >= 1).
+
+    Returns
+    -------
+    dict
+        The worst error and where it is, and in ``above`` the ranges of n, X, kappa and
+        M of the points above :data:`THRESHOLD` (None if there are none).
+    """
+    from tablegen.kernel import kbar_row
+
+    dom = table.domain
+    side = np.geomspace(dom["x"][0], dom["x"][1], points)
+    bridge = dom.get("x_bridge", (0.0, 0.0))[1]
+    top, hot = (0.0, None), []
+    rows = 0
+    for kappa in kappas:
+        for mach in machs:
+            for n in strips:
+                x = np.concatenate([-side, side])
+                if n > 0 and bridge:
+                    x = np.concatenate([x, np.linspace(-bridge, bridge, 52)[1:-1]])
+                err = _metric(table.kbar(x, n, kappa, mach), kbar_row(x, n, kappa, mach))
+                rows += 1
+                if err.max() > top[0]:
+                    top = (float(err.max()), (float(x[err.argmax()]), n, kappa, mach))
+                hot += [(float(xi), n, kappa, mach) for xi in x[err > THRESHOLD]]
+    summary = None
+    if hot:
+        h = np.array(hot)
+        summary = {
+            key: (float(h[:, i].min()), float(h[:, i].max())) for i, key in enumerate("xnkm")
+        }
+        summary["points"] = len(hot)
+    return {
+        "worst": top[0],
+        "worst_point": top[1],
+        "rows": rows,
+        "points": rows * 2 * points,
+        "per_sign": points,
+        "kappas": kappas,
+        "machs": machs,
+        "strips": (min(strips), max(strips)),
+        "above": summary,
+    }
+
+
+def small_kappa(
+    table: KernelTable,
+    *,
+    kappas: tuple[float, ...] = (1e-4, 3e-4, 1e-3, 3e-3, 1e-2, 3e-2),
+    strips: tuple[int, ...] = (0, 1, 5, 30),
+    machs: tuple[float, ...] = (0.0, 0.5, 0.9),
+) -> dict:
+    """The table at small kappa, against the frequency-dependent part of the kernel.
+
+    The error metric of the map, with its floor of 0.01, cannot see errors of this size.
+
+    Parameters
+    ----------
+    table : KernelTable
+        The 3-D kernel table.
+    kappas, strips, machs : tuple
+        The rows: every (kappa, n, M), on 60 log-spaced |X| of each sign.
+
+    Returns
+    -------
+    dict
+        ``rows``: per kappa, the worst over (n, M) of
+        max_X |F_table - F| / max_X |F - F_steady| (F_steady the closed form at
+        kappa = 0) and of the map's metric; ``strips`` and ``machs``.
+    """
+    from houbolt_tables.kernels.steady import steady_kbar
+    from tablegen.kernel import kbar_row
+
+    side = np.geomspace(table.domain["x"][0], table.domain["x"][1], 60)
+    x = np.concatenate([-side, side])
+    out = []
+    for kappa in kappas:
+        worst, metric = 0.0, 0.0
+        for n in strips:
+            for mach in machs:
+                direct = kbar_row(x, n, kappa, mach)
+                err = np.abs(table.kbar(x, n, kappa, mach) - direct)
+                worst = max(worst, err.max() / np.abs(direct - steady_kbar(x, n, mach)).max())
+                metric = max(metric, _metric(table.kbar(x, n, kappa, mach), direct).max())
+        out.append({"kappa": kappa, "of_unsteady_part": worst, "metric": metric})
+    return {"rows": out, "strips": strips, "machs": machs}
+
+
+# --------------------------------------------------------------------------------------
+# 3. The 2-D airfoil
+# --------------------------------------------------------------------------------------
+
+
+def airfoil_loads(table: KernelTable, boxes: int, k: float, mach: float = 0.0) -> np.ndarray:
+    """Loads of a chord-1 airfoil on equal boxes.
+
+    Heave Z = b = 1/2, pitch one radian nose up about mid-chord, CM about mid-chord (as
+    tests/test_airfoil.py and the Possio reference of tests/references/possio.py).
+
+    Parameters
+    ----------
+    table : KernelTable
+        The kernel table (its 2-D table is used).
+    boxes : int
+        Boxes along the chord.
+    k : float
+        Reduced frequency omega c / (2U).
+    mach : float
+        Mach number.
+
+    Returns
+    -------
+    ndarray of complex, shape (2, 2)
+        [[CL heave, CL pitch], [CM heave, CM pitch]].
+    """
+    grid = Airfoil(1.0).grid(boxes)
+    x = grid.downwash_points[:, 0]
+    w = np.column_stack([2j * k * 0.5 * np.ones_like(x), -1 - 2j * k * (x - 0.5)])
+    with warnings.catch_warnings():  # coarse grids on purpose: no Section VII warning
+        warnings.filterwarnings("ignore", message=".*Section VII", category=UserWarning)
+        dcp = solve(grid, table, w, mach=mach, k=k, ref_chord=1.0)
+    return np.array(
+        [lift_coefficient(grid, dcp, 1.0), moment_coefficient(grid, dcp, 1.0, 1.0, 0.5)]
+    )
+
+
+def _theodorsen_pitch_lift(k: float) -> complex:
+    """CL of pitch about mid-chord, Theodorsen's closed form: i pi k + 2 pi C (1 + i k/2),
+    C(k) = H1(k) / (H1(k) + i H0(k)), Hankel functions of the second kind (as
+    tests/references/possio.py, which the tests import from their own path)."""
+    h1 = special.hankel2(1, k)
+    c = complex(h1 / (h1 + 1j * special.hankel2(0, k)))
+    return 1j * np.pi * k + 2 * np.pi * c * (1 + 0.5j * k)
+
+
+def _possio_reference(mach: float) -> dict[float, np.ndarray]:
+    """k -> [[CL heave, CL pitch], [CM heave, CM pitch]] of the Galerkin reference."""
+    with POSSIO_LIFT.open() as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    out: dict[float, np.ndarray] = {}
+    for r in rows:
+        if float(r["mach"]) != mach:
+            continue
+        loads = out.setdefault(float(r["k"]), np.zeros((2, 2), dtype=complex))
+        column = 0 if r["motion"] == "heave" else 1
+        loads[0, column] = complex(float(r["cl_re"]), float(r["cl_im"]))
+        loads[1, column] = complex(float(r["cm_re"]), float(r["cm_im"]))
+    return out
+
+
+def airfoil(
+    table: KernelTable,
+    *,
+    boxes: tuple[int, ...] = (2, 4, 8, 16, 32, 64, 128),
+    ks: tuple[float, ...] = (0.5, 1.0),
+    machs: tuple[float, ...] = (0.5, 0.7),
+    possio_boxes: tuple[int, int] = (32, 64),
+    curve_points: int = 20,
+) -> dict:
+    """The 2-D airfoil: pitch CL against Theodorsen as the box count grows (M = 0), and
+    the loads against the Possio reference at M > 0, one grid and Richardson.
+
+    Parameters
+    ----------
+    table : KernelTable
+        The kernel table.
+    boxes : tuple of int
+        Box counts of the convergence study.
+    ks : tuple of float
+        Reduced frequencies of the convergence study.
+    machs : tuple of float
+        Mach numbers of the Possio comparison.
+    possio_boxes : (int, int)
+        The coarse and fine grid of the Possio comparison's Richardson estimate.
+    curve_points : int
+        Reduced frequencies of the Richardson curves, 0.05 <= k <= 1.
+
+    Returns
+    -------
+    dict
+        ``convergence`` (k -> ``boxes``, ``error``, ``richardson`` plotted at 2N,
+        ``slope`` fitted over N >= 8), ``possio`` (M -> ``k``, ``error_one_grid``,
+        ``error_richardson``, worst of CL and CM of both motions at each k, the
+        reference ``reference`` at those k and the Richardson curve ``curve`` at
+        ``k_curve``) and ``possio_boxes``.
+    """
+    results: dict = {"convergence": {}, "possio": {}, "possio_boxes": possio_boxes}
+    boxes = np.asarray(boxes)
+    for k in ks:
+        exact = _theodorsen_pitch_lift(k)
+        cl = np.array([airfoil_loads(table, int(b), k)[0, 1] for b in boxes])
+        err = np.abs(cl / exact - 1)
+        rich = np.abs(richardson(cl[:-1], cl[1:]) / exact - 1)
+        slope = np.polyfit(np.log(boxes[boxes >= 8]), np.log(err[boxes >= 8]), 1)[0]
+        results["convergence"][k] = {
+            "boxes": boxes.tolist(),
+            "error": err.tolist(),
+            "richardson": rich.tolist(),
+            "slope": float(slope),
+        }
+    coarse, fine = possio_boxes
+    k_curve = np.linspace(0.05, 1.0, curve_points)
+    for mach in machs:
+        reference = _possio_reference(mach)
+        curve = np.array(
+            [
+                richardson(
+                    airfoil_loads(table, coarse, k, mach), airfoil_loads(table, fine, k, mach)
+                )
+                for k in k_curve
+            ]
+        )
+        kr = sorted(reference)
+        want = np.array([reference[k] for k in kr])
+        one = np.array([airfoil_loads(table, fine, k, mach) for k in kr])
+        rich = richardson(np.array([airfoil_loads(table, coarse, k, mach) for k in kr]), one)
+        # Worst over CL and CM of heave and pitch at each k.
+        err_one = (np.abs(one - want) / np.abs(want)).reshape(len(kr), -1).max(axis=1)
+        err_rich = (np.abs(rich - want) / np.abs(want)).reshape(len(kr), -1).max(axis=1)
+        results["possio"][mach] = {
+            "k": kr,
+            "error_one_grid": err_one.tolist(),
+            "error_richardson": err_rich.tolist(),
+            "reference": want,
+            "k_curve": k_curve,
+            "curve": curve,
+        }
+    return results
+
+
+# --------------------------------------------------------------------------------------
+# 4. Steady lift slope against aspect ratio
+# --------------------------------------------------------------------------------------
+
+
+def _max_strips(table: KernelTable, aspect_ratio: float, chordwise: int) -> int:
+    """Most strips per half (a power of two) of a chord-1 rectangular half grid within the
+    table's limits: image offsets up to 2S - 1 <= n_max, |X| < 2S/A <= x_max, and within-strip
+    offsets eps / (2 lambda) >= x_min."""
+    dom = table.domain
+    fits = [
+        int(s)
+        for s in 2 ** np.arange(1, 12)
+        if 2 * s - 1 <= dom["n"][1]
+        and 2 * s / aspect_ratio <= dom["x"][1]
+        and 0.5 / chordwise * 2 * s / aspect_ratio >= dom["x"][0]
+    ]
+    if not fits:
+        raise ValueError(f"no half grid of A = {aspect_ratio:g} fits the table")
+    return max(fits)
+
+
+def _strips_text(rows: list[dict]) -> str:
+    """'S = 32 strips per half (16 at A = 0.5)' from the rows of :func:`steady_cla`."""
+    counts = [r["strips"] for r in rows]
+    main = max(set(counts), key=counts.count)
+    others = [f"{r['strips']} at A = {r['aspect_ratio']:g}" for r in rows if r["strips"] != main]
+    return f"S = {main}" + (f" ({', '.join(others)})" if others else "")
+
+
+def _lift_slope(table: KernelTable, aspect_ratio: float, chordwise: int, spanwise: int) -> float:
+    wing = Planform.rectangle(1.0, aspect_ratio / 2)
+    grid = wing.grid(chordwise, spanwise, symmetric=True)
+    dcp = solve(grid, table, -np.ones(grid.size), mach=0.0, k=0.0, ref_chord=1.0)
+    return float(lift_coefficient(grid, dcp, 2 * wing.area).real)
+
+
+def steady_cla(
+    table: KernelTable,
+    *,
+    aspect_ratios: tuple[float, ...] = (0.5, 1.0, 2.0, 4.0, 8.0, 16.0),
+    chordwise: int = 16,
+) -> dict:
+    """CL_alpha (per radian, M = 0) of chord-1 rectangular wings against aspect ratio.
+
+    Symmetric half grids of S/2 and S strips (S the most the table allows), Richardson
+    ``2 f(S) - f(S/2)``; panelaero's VLM on the full-span S-strip grid; slender-wing,
+    lifting-line and Helmbold values. The chordwise sensitivity is measured by
+    repeating the extrapolation with twice the chordwise boxes.
+
+    Parameters
+    ----------
+    table : KernelTable
+        The kernel table.
+    aspect_ratios : tuple of float
+        The wings.
+    chordwise : int
+        Chordwise boxes.
+
+    Returns
+    -------
+    dict
+        ``rows`` (one per wing), ``chordwise``, ``strips_text``, ``vlm_difference`` (the
+        worst against the VLM) and ``chordwise_change``.
+    """
+    from houbolt_tables.interop import panelaero
+
+    rows = []
+    for a in aspect_ratios:
+        s = _max_strips(table, a, chordwise)
+        coarse, fine = (_lift_slope(table, a, chordwise, m) for m in (s // 2, s))
+        extrapolated = float(richardson(coarse, fine))
+        c2 = 2 * chordwise
+        s2 = _max_strips(table, a, c2)
+        finer = float(richardson(*(_lift_slope(table, a, c2, m) for m in (s2 // 2, s2))))
+        wing = Planform.rectangle(1.0, a / 2)
+        grid = wing.grid(chordwise, s)  # full span: panelaero has no symmetry plane
+        vlm = panelaero.normalwash_matrix(grid, mach=0.0, k=0.0, ref_chord=1.0)
+        dcp = np.linalg.solve(vlm, -np.ones(grid.size)).real  # steady: real, held as complex
+        theirs = float(grid.areas @ dcp / (2 * wing.area))
+        rows.append(
+            {
+                "aspect_ratio": a,
+                "strips": s,
+                "coarse": coarse,
+                "fine": fine,
+                "richardson": extrapolated,
+                "richardson_2x_chordwise": finer,
+                "vlm": theirs,
+                "vlm_difference": abs(fine - theirs) / abs(theirs),
+                "helmbold": 2 * np.pi * a / (2 + np.sqrt(a * a + 4)),
+                "lifting_line": 2 * np.pi * a / (a + 2),
+                "slender": np.pi * a / 2,
+            }
+        )
+    return {
+        "rows": rows,
+        "chordwise": chordwise,
+        "strips_text": _strips_text(rows),
+        "vlm_difference": float(max(r["vlm_difference"] for r in rows)),
+        "chordwise_change": float(
+            max(abs(r["richardson_2x_chordwise"] / r["richardson"] - 1) for r in rows)
+        ),
+    }
+
+
+# --------------------------------------------------------------------------------------
+# 5. Oscillatory loads of an AR = 2 wing against the doublet lattice
+# --------------------------------------------------------------------------------------
+
+
+def _coefficients(grid, dcp, area: float, axis: float) -> np.ndarray:
+    return np.array(
+        [
+            lift_coefficient(grid, dcp, area),
+            moment_coefficient(grid, dcp, area, 1.0, x_axis=axis),
+        ]
+    )
+
+
+def oscillatory(
+    table: KernelTable,
+    *,
+    mach: float = 0.5,
+    boxes: int = 12,
+    ks: tuple[float, ...] = tuple(np.round(np.linspace(0.0, 1.0, 11), 10)),
+) -> dict:
+    """Pitch (about mid-chord) and heave of a chord-1, AR = 2 rectangular wing against
+    panelaero's doublet lattice.
+
+    This package and panelaero's VLM + DLM (quartic) on the same full-span grid of
+    ``boxes`` chordwise x ``boxes`` spanwise boxes per half, and this package's
+    Richardson estimate from half grids of ``boxes`` and ``2 boxes`` per side (the
+    discretization error).
+
+    Parameters
+    ----------
+    table : KernelTable
+        The kernel table.
+    mach : float
+        Mach number.
+    boxes : int
+        Chordwise boxes, and spanwise boxes per half.
+    ks : tuple of float
+        Reduced frequencies omega c / (2U).
+
+    Returns
+    -------
+    dict
+        The loads ``ours``, ``theirs`` and ``converged`` (k, CL/CM, heave/pitch), their
+        relative difference ``rel``, ``ks``, ``mach``, ``grid_boxes`` (boxes per side)
+        and the summary numbers of the report.
+    """
+    from houbolt_tables.interop import panelaero
+
+    axis = 0.5
+    wing = Planform.rectangle(1.0, 1.0)
+    area = 2 * wing.area
+    ks = np.asarray(ks, dtype=float)
+    grid = wing.grid(boxes, boxes)
+    w = [rigid_modes(grid, x_axis=axis).downwash(k, 1.0) for k in ks]
+    stack = normalwash_matrix(grid, table, mach=mach, k=ks, ref_chord=1.0)[0]
+    ours = np.array(
+        [
+            _coefficients(grid, np.linalg.solve(a, wk), area, axis)
+            for a, wk in zip(stack, w, strict=True)
+        ]
+    )
+    theirs = []
+    for k, wk in zip(ks, w, strict=True):
+        a = panelaero.normalwash_matrix(grid, mach=mach, k=k, ref_chord=1.0)
+        theirs.append(_coefficients(grid, np.linalg.solve(a, wk), area, axis))
+    theirs = np.array(theirs)
+    levels = []
+    for b in (boxes, 2 * boxes):
+        half = wing.grid(b, b, symmetric=True)
+        wh = [rigid_modes(half, x_axis=axis).downwash(k, 1.0) for k in ks]
+        sh = normalwash_matrix(half, table, mach=mach, k=ks, ref_chord=1.0)[0]
+        levels.append(
+            np.array(
+                [
+                    _coefficients(half, np.linalg.solve(a, wk), area, axis)
+                    for a, wk in zip(sh, wh, strict=True)
+                ]
+            )
+        )
+    converged = richardson(*levels)
+    rel = np.abs(ours - theirs) / np.abs(theirs)
+    moving = ks > 0  # heave gives no load at k = 0
+    spread = np.abs(converged - ours) / np.abs(converged)
+    return {
+        "ks": ks,
+        "mach": mach,
+        "grid_boxes": boxes,
+        "ours": ours,
+        "theirs": theirs,
+        "converged": converged,
+        "rel": rel,
+        "boxes": grid.size,
+        "layout": f"{boxes} x {2 * boxes}",
+        "pair": f"{boxes} x {boxes} and {2 * boxes} x {2 * boxes}",
+        "max_difference_pitch": float(rel[:, :, 1].max()),
+        "max_difference_heave": float(rel[moving, :, 0].max()),
+        "difference_at_k1": float(rel[-1].max()),
+        "difference_at_k0": float(rel[~moving, :, 1].max()) if not moving.all() else None,
+        "k_max": float(ks.max()),
+        "discretization": float(spread[moving].max()),
+        "cla": float(ours[0, 0, 1].real),
+        "cla_converged": float(converged[0, 0, 1].real),
+    }
+
+
+# --------------------------------------------------------------------------------------
+# 6. Assembly time
+# --------------------------------------------------------------------------------------
+
+
+def _best_time(func: Callable[[], object], repeat: int = 2, single_above: float = 5.0) -> float:
+    """Best of ``repeat`` calls (one call if the first takes longer than ``single_above``)."""
+    best = np.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        func()
+        best = min(best, time.perf_counter() - t)
+        if best > single_above:
+            break
+    return best
+
+
+def assembly_time(
+    table: KernelTable,
+    *,
+    sizes: dict[int, tuple[int, int]] | None = None,
+    panelaero_up_to: int = 1600,
+) -> dict:
+    """Seconds to build one normalwash matrix at M = 0.5, k = 0.5, this package and
+    panelaero's VLM + DLM (quartic), on the full-span wings of :data:`.wings.WINGS`.
+
+    Parameters
+    ----------
+    table : KernelTable
+        The kernel table.
+    sizes : dict, optional
+        Box count -> (chordwise, spanwise boxes per half); :data:`.wings.SIZES` if None.
+    panelaero_up_to : int
+        The largest box count that panelaero is timed on.
+
+    Returns
+    -------
+    dict
+        Wing name -> ``wing`` (its description) and ``sizes``: per grid ``boxes``,
+        ``seconds`` and, up to ``panelaero_up_to``, ``panelaero_seconds`` and ``ratio``.
+    """
+    from houbolt_tables.interop import panelaero
+
+    sizes = SIZES if sizes is None else sizes
+    results: dict = {}
+    for name, (description, shape) in WINGS.items():
+        rows = []
+        for boxes, (chordwise, spanwise) in sizes.items():
+            grid = Planform.trapezoid(*shape).grid(chordwise, spanwise)
+            row = {
+                "boxes": grid.size,
+                "seconds": _best_time(
+                    lambda grid=grid: normalwash_matrix(grid, table, mach=0.5, k=0.5, ref_chord=1.0)
+                ),
+            }
+            if boxes <= panelaero_up_to:
+                t = time.perf_counter()
+                panelaero.normalwash_matrix(grid, mach=0.5, k=0.5, ref_chord=1.0)
+                row["panelaero_seconds"] = time.perf_counter() - t
+                row["ratio"] = row["panelaero_seconds"] / row["seconds"]
+            rows.append(row)
+        results[name] = {"wing": description, "sizes": rows}
+    return results
+
+
+# --------------------------------------------------------------------------------------
+# Other measurements: lookup speed, the doublet lattice's same-strip entries, the errata
+# --------------------------------------------------------------------------------------
+
+
+def lookup_timing(table: KernelTable, points: int = 1_000_000) -> dict:
+    """Seconds for ``points`` random lookups, each with its own (x, n, kappa, M), and with
+    one (kappa, M) shared by all (as bench/run.py).
+
+    Parameters
+    ----------
+    table : KernelTable
+        The 3-D kernel table.
+    points : int
+        Lookups.
+
+    Returns
+    -------
+    dict
+        ``points``, ``random_seconds`` and ``shared_seconds``.
+    """
+    from tablegen import TableSpec
+    from tablegen.strip.generate import random_points
+
+    spec = TableSpec.from_json(table.attrs["spec"])
+    x, n, kappa, mach = random_points(spec, points, seed=1)
+    t = time.perf_counter()
+    table.kbar(x, n, kappa, mach)
+    random = time.perf_counter() - t
+    t = time.perf_counter()
+    table.kbar(x, n, 0.5 * spec.kappa_max, 0.5 * spec.mach_max)
+    shared = time.perf_counter() - t
+    return {"points": points, "random_seconds": random, "shared_seconds": shared}
+
+
+def doublet_lattice_strips(table: KernelTable, mach: float = 0.5) -> dict:
+    """Entry-by-entry difference from panelaero's VLM + DLM (quartic) on a 4 x 16 full-span
+    grid (AR 4), on the load strip and off it, at strip reduced frequencies 0.25 and 0.5.
+
+    Parameters
+    ----------
+    table : KernelTable
+        The kernel table.
+    mach : float
+        Mach number.
+
+    Returns
+    -------
+    dict
+        kappa -> ``same`` and ``off``: the worst relative difference of the entries on
+        the load strip and off it.
+    """
+    from houbolt_tables.interop import panelaero
+
+    grid = Planform.rectangle(1.0, 2.0).grid(4, 8)
+    lam = grid.strip_width
+    same = grid.strip[:, None] == grid.strip[None, :]
+    out = {}
+    for kappa in (0.25, 0.5):
+        a = normalwash_matrix(grid, table, mach=mach, k=kappa / (2 * lam), ref_chord=1.0)
+        d = panelaero.normalwash_matrix(grid, mach=mach, k=kappa / (2 * lam), ref_chord=1.0)
+        rel = np.abs(a - d) / np.abs(d)
+        out[kappa] = {"same": float(rel[same].max()), "off": float(rel[~same].max())}
+    return out
+
+
+def errata_numbers() -> dict:
+    """The numbers behind the errata table: what each printed form would change (the
+    kernel's closed forms and direct quadrature, no table).
+
+    Returns
+    -------
+    dict
+        ``phase`` (eq 62a), ``wake`` and ``wake_f`` (eqs 60/61b), ``eq68``, ``eq67``,
+        ``box`` and ``strip_row`` (Section VII's tables, printed and by formula) and
+        ``strip_k``.
+    """
+    from scipy.integrate import quad
+    from scipy.special import sici
+
+    from houbolt_tables.aero.guidance import recommend_grid
+    from houbolt_tables.kernels.airfoil import incompressible
+    from houbolt_tables.kernels.steady import steady_kbar
+    from tablegen.kernel import kbar, wake_constant
+
+    out: dict = {}
+    # 1. eq 62a: the printed phase e^{-i kappa x1} instead of e^{+i kappa x1} multiplies F
+    #    by e^{-2 i kappa x1}.
+    x1, n, kappa, mach = 1.5, 0, 0.5, 0.5
+    f = complex(kbar(-x1, n, kappa, mach))
+    printed = f * np.exp(-2j * kappa * x1)
+    out["phase"] = {"point": (-x1, n, kappa, mach), "error": abs(printed - f) / abs(f)}
+    # 2. eqs 60/61b: C_0 = -2/pi against the exact wake constant, and what that does to F
+    #    downstream (F = e^{-i kappa X} (C_0 - Q), so dF = dC_0 e^{-i kappa X}).
+    kappas = np.array([0.05, 0.1, 0.2, 0.5, 1.0, 2.0])
+    exact = wake_constant(0, kappas)
+    out["wake"] = {
+        "kappa": kappas.tolist(),
+        "error": (np.abs(-2 / np.pi - exact) / np.abs(exact)).tolist(),
+        "of_approximation": (np.abs(-2 / np.pi - exact) / (2 / np.pi)).tolist(),
+    }
+    xw, kw, mw = 2.5, 1.0, 0.8
+    fw = complex(kbar(xw, 0, kw, mw))
+    out["wake_f"] = {
+        "point": (xw, 0, kw, mw),
+        "error": abs(-2 / np.pi - float(wake_constant(0, kw))) / abs(fw),
+    }
+    # 3. eq 68 with its radical as printed, sqrt((X^2 + 1/4)/X), and as corrected,
+    #    sqrt(X^2 + 1/4)/X, against the package's closed form (M = 0, n = 0).
+    xs = np.array([-3.0, -1.0, -0.2, 0.1, 0.5, 1.5, 4.0])
+    corrected = -(1 + np.sqrt(xs**2 + 0.25) / xs) / np.pi
+    ours = steady_kbar(xs, 0, 0.0)
+    xp = 1.5
+    printed68 = -(1 + np.sqrt((xp**2 + 0.25) / xp)) / np.pi
+    out["eq68"] = {
+        "corrected_vs_package": float(np.max(np.abs(corrected - ours) / np.abs(ours))),
+        "printed_error": abs(printed68 - float(steady_kbar(xp, 0, 0.0)))
+        / abs(float(steady_kbar(xp, 0, 0.0))),
+        "x": xp,
+    }
+    # eq 67: Ci of a negative argument. With Ci on its principal branch (Ci(-t) = Ci(t) +
+    # i pi) the printed form is the package's E1 form; with the real Ci of a table it is not.
+    xn, kn = np.array([-2.0, -0.7, -0.2]), 1.0
+    si, ci = sici(kn * np.abs(xn))
+    si = -si  # Si is odd
+    ours67 = incompressible(xn, kn)
+
+    def eq67(ci_value):
+        return (-1 + 1j * kn * xn * np.exp(-1j * kn * xn) * (ci_value + 0.5j * np.pi + 1j * si)) / (
+            2 * np.pi * xn
+        )
+
+    # The E1 form itself against a direct quadrature of the M = 0 kernel upstream:
+    # F2D(X) = (1/2pi) e^{-i kappa X} Int_{|X|}^inf e^{-i kappa t} / t^2 dt for X < 0.
+    def direct(x):
+        re = quad(lambda t: t**-2.0, -x, np.inf, weight="cos", wvar=kn)[0]
+        im = quad(lambda t: t**-2.0, -x, np.inf, weight="sin", wvar=kn)[0]
+        return np.exp(-1j * kn * x) * (re - 1j * im) / (2 * np.pi)
+
+    quadrature = np.array([direct(x) for x in xn])
+    out["eq67"] = {
+        "direct": float(np.max(np.abs(quadrature - ours67) / np.abs(ours67))),
+        "principal": float(np.max(np.abs(eq67(ci + 1j * np.pi) - ours67) / np.abs(ours67))),
+        "even": float(np.max(np.abs(eq67(ci) - ours67) / np.abs(ours67))),
+        "x": xn.tolist(),
+        "kappa": kn,
+    }
+    # Section VII's tables: printed against the report's own formulas.
+    box = []
+    for (m, k), _ in sorted(BOX_MISPRINTS.items()):
+        printed_value = BOX[m][K.index(k)]
+        value = recommend_grid(k, m, 1.0)["max_box_length"]
+        box.append({"mach": m, "k": k, "printed": printed_value, "formula": value})
+    strip_row = []
+    for m, values in sorted(STRIP.items()):
+        printed_value = values[K.index(STRIP_ROW_HIGH)]
+        value = recommend_grid(STRIP_ROW_HIGH, m, 1.0)["max_strip_width"]
+        strip_row.append({"mach": m, "printed": printed_value, "formula": value})
+    out["box"] = box
+    out["strip_row"] = strip_row
+    out["strip_k"] = STRIP_ROW_HIGH
+    return out

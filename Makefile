@@ -28,7 +28,7 @@ lint: $(STAMP)
 
 ## validate: regenerate docs/validation.md and its figures from the code (a few minutes)
 validate: $(STAMP)
-	$(PY) docs/validate.py
+	PYTHONPATH=tests $(PY) docs/validate.py  # the independent references: tests/references/
 
 ## bench: speed and size benchmarks (a few minutes), written to bench/results.json
 bench: $(STAMP)

@@ -2,9 +2,9 @@
 
 The entry point of ``make validate``: the cases, figures and report are the package
 ``docs/validation/`` (see its docstring), found beside this script (a script's folder
-heads ``sys.path``)::
+heads ``sys.path``), with the independent references of ``tests/references/``::
 
-    python docs/validate.py [--out FOLDER] [--quick]
+    PYTHONPATH=tests python docs/validate.py [--out FOLDER] [--quick]
 """
 
 from validation.run import main

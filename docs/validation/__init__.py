@@ -36,7 +36,8 @@ The modules
   (nothing is imported with the package itself: :mod:`.wings` and :mod:`.cases` come
   without matplotlib);
 - :mod:`.wings` (the wings of the assembly timing, as ``bench/run.py``) and
-  :mod:`.section7` (Section VII's printed grid tables, as ``tests/test_guidance.py``).
+  the independent references of ``tests/references/`` (Theodorsen, Possio, Section VII's
+  printed tables), on the path as the Makefile and pytest put them.
 
 How long it takes
 -----------------

@@ -7,14 +7,14 @@ also return the curves their figure shows.
 
 from __future__ import annotations
 
-import csv
 import time
 import warnings
 from collections.abc import Callable
-from pathlib import Path
 
 import numpy as np
-from scipy import special
+from references.compare import DATA, read_rows
+from references.possio import theodorsen_loads
+from references.section7 import BOX, BOX_MISPRINTS, STRIP, STRIP_ROW_HIGH, K
 
 from houbolt_tables import (
     Airfoil,
@@ -28,7 +28,6 @@ from houbolt_tables import (
     solve,
 )
 
-from .section7 import BOX, BOX_MISPRINTS, STRIP, STRIP_ROW_HIGH, K
 from .wings import SIZES, WINGS
 
 #: The error metric of the table against the direct kernel.
@@ -36,7 +35,7 @@ METRIC = "|F_table - F| / (|F| + 0.01)"
 #: The table's target accuracy, outlined on the error map.
 THRESHOLD = 1e-5
 #: The Galerkin solution of Possio's equation, kept with the tests' reference data.
-POSSIO_LIFT = Path(__file__).resolve().parents[2] / "tests" / "data" / "possio_lift.csv"
+POSSIO_LIFT = DATA / "possio_lift.csv"
 
 
 def _metric(table_value: np.ndarray, direct: np.ndarray) -> np.ndarray:
@@ -383,21 +382,10 @@ def airfoil_loads(table: KernelTable, boxes: int, k: float, mach: float = 0.0) -
     )
 
 
-def _theodorsen_pitch_lift(k: float) -> complex:
-    """CL of pitch about mid-chord, Theodorsen's closed form: i pi k + 2 pi C (1 + i k/2),
-    C(k) = H1(k) / (H1(k) + i H0(k)), Hankel functions of the second kind (as
-    tests/references/possio.py, which the tests import from their own path)."""
-    h1 = special.hankel2(1, k)
-    c = complex(h1 / (h1 + 1j * special.hankel2(0, k)))
-    return 1j * np.pi * k + 2 * np.pi * c * (1 + 0.5j * k)
-
-
 def _possio_reference(mach: float) -> dict[float, np.ndarray]:
     """k -> [[CL heave, CL pitch], [CM heave, CM pitch]] of the Galerkin reference."""
-    with POSSIO_LIFT.open() as f:
-        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     out: dict[float, np.ndarray] = {}
-    for r in rows:
+    for r in read_rows(POSSIO_LIFT):
         if float(r["mach"]) != mach:
             continue
         loads = out.setdefault(float(r["k"]), np.zeros((2, 2), dtype=complex))
@@ -446,7 +434,7 @@ def airfoil(
     results: dict = {"convergence": {}, "possio": {}, "possio_boxes": possio_boxes}
     boxes = np.asarray(boxes)
     for k in ks:
-        exact = _theodorsen_pitch_lift(k)
+        exact = theodorsen_loads(k)["pitch"][0]
         cl = np.array([airfoil_loads(table, int(b), k)[0, 1] for b in boxes])
         err = np.abs(cl / exact - 1)
         rich = np.abs(richardson(cl[:-1], cl[1:]) / exact - 1)

@@ -1,7 +1,7 @@
 """Section VII's grid tables as the report prints them, and the entries it misprints.
 
-Reference data for the errata of the validation report (the same values as
-``tests/test_guidance.py``, which checks them against ``recommend_grid``).
+Reference data: ``tests/test_guidance.py`` checks ``recommend_grid`` against them, and
+the validation report lists the misprints.
 """
 
 from __future__ import annotations

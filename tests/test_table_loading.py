@@ -148,3 +148,24 @@ def test_reprs_say_version_source_and_domain(ci_table_path, airfoil_ci_path, ci_
     assert f"strips read 2 of {ci_spec.n_max + 1}" in repr(table)
     text = repr(load_airfoil_table(airfoil_ci_path))
     assert "AirfoilKernelTable(version 1.0.0" in text and "omega/U |x| <= 8" in text
+
+
+def test_open_table_chooses_the_kind_by_its_format_tag(ci_table_path, airfoil_ci_path, tmp_path):
+    import h5py
+
+    from houbolt_tables import AirfoilKernelTable, KernelTable
+    from houbolt_tables.lookup.shipped import open_table
+
+    assert type(open_table(ci_table_path)) is KernelTable
+    assert type(open_table(airfoil_ci_path)) is AirfoilKernelTable
+    foreign = tmp_path / "foreign.h5"
+    with h5py.File(foreign, "w") as f:
+        f.attrs["format"] = "somebody-elses-table"
+    with pytest.raises(TableFormatError, match=str(foreign)):
+        open_table(foreign)
+    damaged = tmp_path / "damaged.h5"
+    data = bytearray(airfoil_ci_path.read_bytes())
+    data[72] ^= 0xFF  # the superblock: the tag cannot be read, the reader names the damage
+    damaged.write_bytes(bytes(data))
+    with pytest.raises(TableFormatError, match=str(damaged)):
+        open_table(damaged)

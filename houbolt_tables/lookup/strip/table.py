@@ -195,8 +195,7 @@ class KernelTable(Table):
         # Only the strips and the bridge these points need are read from the file.
         values = self._strips(top + 1)
         bridge = self._bridge_values() if near_any else None
-        shared = bool(kappa.size) and np.all(kappa == kappa[0]) and np.all(mach == mach[0])
-        if not shared or len(x) <= _PLANE_ABOVE:
+        if len(x) <= _PLANE_ABOVE or not (np.all(kappa == kappa[0]) and np.all(mach == mach[0])):
             return self._compiled(x, n, kappa, mach, values, bridge).reshape(shape)
         # Many points at one (kappa, M), as in a matrix: interpolate the table to that
         # (kappa, M) once, then along X per point.
@@ -221,15 +220,13 @@ class KernelTable(Table):
         if len(x) > _SORT_ABOVE:
             # In table order, the stencils of neighbouring points share cache lines.
             tau = layout.kappa_coordinate(kappa, self._c.kappa0, self._c.kappa1)
-            key = ((x > 0) * len(self._c.n) + n) * len(self._c.tau) + (tau - axes[1, 0]) / axes[
-                1, 1
-            ]
-            order = np.argsort(key)
+            node = (tau - axes[1, 0]) / axes[1, 1]
+            order = np.argsort(((x > 0) * len(self._c.n) + n) * len(self._c.tau) + node)
             points = (x[order], n[order], kappa[order], mach[order])
         else:
             order, points = None, (x, n, kappa, mach)
         wake = self._c.wake
-        bridge = np.zeros((1, 1, 1, 1), np.complex64) if bridge is None else bridge
+        bridge = _NO_BRIDGE if bridge is None else bridge
         result = out if order is None else np.empty_like(out)
         orders, params = self._compiled_orders, self._compiled_params
         compiled.lookup(*points, values, bridge, wake, axes, orders, params, result)
@@ -295,6 +292,8 @@ class KernelTable(Table):
 
 
 _POINTS_PER_BLOCK = 1 << 14
+#: What the compiled loop reads as the bridge when no point is in it.
+_NO_BRIDGE = np.zeros((1, 1, 1, 1), np.complex64)
 #: Points in table order above this many (below, sorting costs more than it saves).
 _SORT_ABOVE = 1 << 12
 #: Points at one (kappa, M) above this many interpolate the table's (kappa, M) plane

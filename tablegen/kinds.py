@@ -87,14 +87,14 @@ def _strip_checks(table, spec: TableSpec, count: int, seed: int) -> list[Check]:
 
 def _airfoil_checks(table, spec: AirfoilTableSpec, count: int, seed: int) -> list[Check]:
     points = airfoil_generate.random_points(spec, count, seed=seed)
-    error = airfoil_generate.relative_error(table.kbar2d(*points), kbar2d(*points))
+    error = airfoil_generate.error_metric(table.kbar2d(*points), kbar2d(*points))
     return [("random points", float(error.max()), table.stated_error["max"])]
 
 
 def _build_airfoil(spec, path, n_jobs=-1, backend="loky", client=None) -> Path:
     if client is not None:
         raise ValueError("the 2-D table takes seconds: build it locally (no Dask cluster)")
-    return airfoil_generate.generate_airfoil(spec, path, n_jobs=n_jobs, backend=backend)
+    return airfoil_generate.generate(spec, path, n_jobs=n_jobs, backend=backend)
 
 
 STRIP = Kind(

@@ -59,11 +59,11 @@ def ci_table(ci_table_path) -> KernelTable:
 @pytest.fixture(scope="session")
 def airfoil_ci_path(tmp_path_factory) -> Path:
     """``AirfoilTableSpec.ci()`` (the 2-D kernel) built once into a temporary folder."""
-    from tablegen.airfoil.generate import generate_airfoil
+    from tablegen.airfoil.generate import generate
     from tablegen.airfoil.spec import AirfoilTableSpec
 
     spec = AirfoilTableSpec.ci()
-    return generate_airfoil(spec, tmp_path_factory.mktemp("airfoil_ci") / spec.filename, n_jobs=2)
+    return generate(spec, tmp_path_factory.mktemp("airfoil_ci") / spec.filename, n_jobs=2)
 
 
 @pytest.fixture(scope="session", params=["strip", "airfoil"])

@@ -364,7 +364,7 @@ def test_ctrl_c_elsewhere_is_one_line(ci_table_path, tmp_path, monkeypatch, caps
     def interrupt(*args, **kwargs):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(airfoil_generate, "generate_airfoil", interrupt)
+    monkeypatch.setattr(airfoil_generate, "generate", interrupt)
     out = tmp_path / "t.h5"
     assert main(["generate", "--spec", "airfoil-ci", "--out", str(out)]) == 130
     assert error_line(capsys) == (

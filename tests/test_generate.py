@@ -25,7 +25,7 @@ import pytest
 from houbolt_tables import load_table
 from houbolt_tables.lookup.shipped import DEFAULT_TABLE
 from tablegen import TableSpec, generate
-from tablegen.airfoil.generate import generate_airfoil
+from tablegen.airfoil.generate import generate as generate_airfoil
 from tablegen.airfoil.spec import AirfoilTableSpec
 from tablegen.kernel import kbar
 

@@ -82,3 +82,20 @@ def test_the_airfoil_grid_is_its_own_kind():
     assert grid.symmetry is Symmetry.NONE
     assert grid != WING.grid(6, 1, symmetry=Symmetry.NONE)  # another kind of grid
     assert repr(grid).startswith("AirfoilGrid(6 boxes, two-dimensional")
+
+
+def test_modes_compare_by_value():
+    grid = WING.grid(4, 4, symmetric=True)
+    assert rigid_modes(grid, 0.25) == rigid_modes(WING.grid(4, 4, symmetric=True), 0.25)
+    assert rigid_modes(grid, 0.25) != rigid_modes(grid, 0.3)
+    assert rigid_modes(grid, 0.25, ("heave",)) != rigid_modes(grid, 0.25)
+
+
+def test_generate_airfoil_is_a_deprecated_alias(tmp_path):
+    from tablegen.airfoil import generate as airfoil_generate
+    from tablegen.airfoil.spec import AirfoilTableSpec
+
+    spec = AirfoilTableSpec.ci()
+    with pytest.warns(DeprecationWarning, match="use tablegen.airfoil.generate.generate"):
+        path = airfoil_generate.generate_airfoil(spec, tmp_path / spec.filename, n_jobs=1)
+    assert path.is_file()

@@ -14,7 +14,7 @@ import pytest
 from houbolt_tables import load_table
 from houbolt_tables.kernels.airfoil import singular_part
 from houbolt_tables.lookup.shipped import DEFAULT_TABLE_2D, load_airfoil_table
-from tablegen.airfoil.generate import random_points, relative_error
+from tablegen.airfoil.generate import error_metric, random_points
 from tablegen.airfoil.kernel import kbar2d
 from tablegen.airfoil.spec import AirfoilTableSpec
 
@@ -35,7 +35,7 @@ def test_shipped_table_meets_1e_6(shipped2d):
     spec = AirfoilTableSpec.from_json(shipped2d.attrs["spec"])
     assert spec == AirfoilTableSpec.default() and shipped2d.version == "1.0.0"
     points = random_points(spec, 600, seed=2026)
-    error = relative_error(shipped2d.kbar2d(*points), kbar2d(*points))
+    error = error_metric(shipped2d.kbar2d(*points), kbar2d(*points))
     stored = json.loads(shipped2d.attrs["interpolation_error"])
     assert error.max() < 1e-6 and stored["max"] < 1e-6 and stored["below_q_min"] < 1e-6
     assert error.max() < 1.5 * stored["max"]
@@ -44,7 +44,7 @@ def test_shipped_table_meets_1e_6(shipped2d):
 def test_small_table_error_within_stored_max(ci2d):
     spec = AirfoilTableSpec.ci()
     points = random_points(spec, 1000, seed=5)
-    error = relative_error(ci2d.kbar2d(*points), kbar2d(*points))
+    error = error_metric(ci2d.kbar2d(*points), kbar2d(*points))
     stored = json.loads(ci2d.attrs["interpolation_error"])["max"]
     assert 0 < error.max() < 1.5 * stored
 
@@ -55,7 +55,7 @@ def test_below_q_min_the_limit_is_used(shipped2d):
     kappa = 1e-12
     got, exact = shipped2d.kbar2d(x, kappa, 0.6), kbar2d(x, kappa, 0.6)
     bound = json.loads(shipped2d.attrs["interpolation_error"])["below_q_min"]
-    assert np.all(relative_error(got, exact) <= bound)
+    assert np.all(error_metric(got, exact) <= bound)
 
 
 def test_closed_forms_where_exact(shipped2d):

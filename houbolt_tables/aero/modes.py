@@ -81,6 +81,18 @@ class Modes:
             if not np.all(np.isfinite(value)):
                 raise ValueError(f"{name} must be finite (got NaN or infinity)")
 
+    def __eq__(self, other: object) -> bool:
+        """The same modes: equal grids, names, symmetry and deflections (exactly)."""
+        if not isinstance(other, Modes):
+            return NotImplemented
+        return self is other or (
+            (self.grid, self.names, self.symmetry) == (other.grid, other.names, other.symmetry)
+            and all(
+                np.array_equal(getattr(self, name), getattr(other, name))
+                for name in ("load_z", "downwash_z", "downwash_slope")
+            )
+        )
+
     def __repr__(self) -> str:
         return f"Modes({self.names}, {self.grid.size} boxes, symmetry={self.symmetry.name})"
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import logging
+import warnings
 from pathlib import Path
 
 import joblib
@@ -40,7 +41,7 @@ def compute_row(spec: AirfoilTableSpec, mach: float) -> np.ndarray:
     return transform.encode(q * f, q, mach).reshape(2, len(q_abs))
 
 
-def generate_airfoil(
+def generate(
     spec: AirfoilTableSpec,
     path: str | Path,
     n_jobs: int = -1,
@@ -109,7 +110,7 @@ def generate_airfoil(
     return path
 
 
-def relative_error(approx: np.ndarray, exact: np.ndarray) -> np.ndarray:
+def error_metric(approx: np.ndarray, exact: np.ndarray) -> np.ndarray:
     """``|approx - exact| / |exact|`` (the 2-D kernel has no zeros in the domain)."""
     return np.abs(approx - exact) / np.abs(exact)
 
@@ -140,8 +141,8 @@ def measure_error(
     tiny = (np.sign(x) * 1e-3 * spec.q_min / kappa, kappa, mach)
     total = spec.check_points + _BELOW_Q_MIN_POINTS
     with tqdm(total=total, unit="point", desc="error check", disable=not progress) as bar:
-        error = relative_error(table.kbar2d(*points), in_blocks(kbar2d, points, bar))
-        below = relative_error(table.kbar2d(*tiny), in_blocks(kbar2d, tiny, bar))
+        error = error_metric(table.kbar2d(*points), in_blocks(kbar2d, points, bar))
+        below = error_metric(table.kbar2d(*tiny), in_blocks(kbar2d, tiny, bar))
     return {
         "metric": "|F_table - F| / |F|",
         "points": spec.check_points,
@@ -150,3 +151,18 @@ def measure_error(
         "p99": float(f"{np.quantile(error, 0.99):.3g}"),
         "below_q_min": float(f"{below.max():.3g}"),
     }
+
+
+def generate_airfoil(*args, **kwargs) -> Path:
+    """Deprecated name of :func:`generate` (the kinds' builders now share one name).
+
+    .. deprecated:: 0.1.0
+        Use ``tablegen.airfoil.generate.generate``.
+    """
+    warnings.warn(
+        "tablegen.airfoil.generate.generate_airfoil is deprecated: use "
+        "tablegen.airfoil.generate.generate",
+        DeprecationWarning,
+        stacklevel=2,
+    )
+    return generate(*args, **kwargs)

@@ -55,6 +55,26 @@ def array_digest(values: NDArray) -> str:
     return hashlib.sha256(arr.astype(arr.dtype.newbyteorder("<"), copy=False).tobytes()).hexdigest()
 
 
+def signed_attrs(
+    attrs: dict[str, Any], arrays: dict[str, NDArray], names: tuple[str, ...], **tags: str
+) -> dict[str, Any]:
+    """The attributes a writer stores: ``attrs`` with the format's ``tags``, the SHA-256
+    of each dataset in ``names`` (``data_sha256``) and of the attributes themselves
+    (``attrs_sha256``)."""
+    digests = {name: array_digest(arrays[name]) for name in names}
+    out = {**attrs, **tags, "data_sha256": json.dumps(digests, sort_keys=True)}
+    out[ATTRS_DIGEST] = attrs_digest(out)
+    return out
+
+
+def create(path):
+    """An HDF5 file opened for writing as every format writes: object headers of HDF5's
+    1.10 format (checksummed), creation order kept."""
+    import h5py
+
+    return h5py.File(path, "w", libver=("v110", "v110"), track_order=True)
+
+
 def write_attrs(obj, attrs: dict[str, Any]) -> None:
     """Store attributes on an h5py object as the format does: strings fixed-length."""
     for key in sorted(attrs):

@@ -27,7 +27,6 @@ root attributes
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from typing import Any
 
@@ -37,9 +36,9 @@ from numpy.typing import NDArray
 from houbolt_tables.lookup.container import (
     ATTRS_DIGEST,
     STORAGE,
-    array_digest,
-    attrs_digest,
+    create,
     read_checked,
+    signed_attrs,
     write_attrs,
 )
 
@@ -106,20 +105,18 @@ class AirfoilTableContents:
 def write(path, contents: AirfoilTableContents) -> None:
     """Write ``contents`` to ``path`` (the caller makes the write atomic); no
     timestamps, so equal contents give equal bytes."""
-    import h5py
-
     arrays = contents.arrays()
-    attrs = dict(contents.attrs)
-    attrs.update(
+    attrs = signed_attrs(
+        contents.attrs,
+        arrays,
+        CHECKED,
         format=FORMAT_NAME,
         format_version=FORMAT_VERSION,
         transform=TRANSFORM,
         mach_coordinate=MACH_COORDINATE,
         conventions=CONVENTIONS,
-        data_sha256=json.dumps({k: array_digest(arrays[k]) for k in CHECKED}, sort_keys=True),
     )
-    attrs[ATTRS_DIGEST] = attrs_digest(attrs)
-    with h5py.File(path, "w", libver=("v110", "v110"), track_order=True) as f:
+    with create(path) as f:
         for name in (*AXES, *AUX_AXES):
             f.create_dataset(name, data=arrays[name], track_times=False)
         for name in AXES:

@@ -42,7 +42,6 @@ file (no bridge) reads as a table whose domain leaves out |X| < x_min.
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass
 from typing import Any
 
@@ -54,9 +53,9 @@ from houbolt_tables.lookup.container import (
     ATTRS_DIGEST,
     STORAGE,
     TableFormatError,
-    array_digest,
-    attrs_digest,
+    create,
     read_checked,
+    signed_attrs,
     write_attrs,
 )
 from houbolt_tables.lookup.strip import transform
@@ -194,25 +193,21 @@ def write(path, contents: TableContents) -> None:
     Object headers are of HDF5's 1.10 format, which checksums them, and
     string attributes are fixed-length (no heap to follow).
     """
-    import h5py
-
     arrays = contents.arrays()
-    attrs = dict(contents.attrs)
-    attrs.update(
+    bridge = {"bridge_transform": BRIDGE_TRANSFORM} if contents.has_bridge else {}
+    attrs = signed_attrs(
+        contents.attrs,
+        arrays,
+        contents.checked,
         format=FORMAT_NAME,
         format_version=FORMAT_VERSION,
         transform=TRANSFORM,
         kappa_coordinate=KAPPA_COORDINATE,
         mach_coordinate=MACH_COORDINATE,
         conventions=CONVENTIONS,
-        data_sha256=json.dumps(
-            {k: array_digest(arrays[k]) for k in contents.checked}, sort_keys=True
-        ),
+        **bridge,
     )
-    if contents.has_bridge:
-        attrs["bridge_transform"] = BRIDGE_TRANSFORM
-    attrs[ATTRS_DIGEST] = attrs_digest(attrs)
-    with h5py.File(path, "w", libver=("v110", "v110"), track_order=True) as f:
+    with create(path) as f:
         for name in (*AXES, *AUX_AXES, WAKE_AXIS):
             f.create_dataset(name, data=arrays[name], track_times=False)
         for name in (*AXES, WAKE_AXIS):

@@ -48,6 +48,7 @@ from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
 from houbolt_tables.lookup.container import TableFormatError
 from houbolt_tables.lookup.shipped import TableNotFoundError, load_airfoil_table, load_table
 from houbolt_tables.lookup.strip.table import KernelTable
+from houbolt_tables.surfaces.frame import SurfaceFrame
 from houbolt_tables.surfaces.grid import BoxGrid
 from houbolt_tables.surfaces.planform import Airfoil, Planform
 from houbolt_tables.surfaces.symmetry import Symmetry
@@ -67,6 +68,7 @@ __all__ = [
     "Planform",
     "Spline",
     "StructuralModel",
+    "SurfaceFrame",
     "Symmetry",
     "TableFormatError",
     "TableNotFoundError",

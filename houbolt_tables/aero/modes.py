@@ -1,6 +1,9 @@
 """Structural modes on a box grid, their downwash, and generalized aerodynamic forces.
 
 A mode is a deflection shape Z(x, y) (positive up, time factor exp(+i omega t)).
+Modes deflections are along each box's normal (``BoxGrid.normals``: up on a
+horizontal surface, (0, -1, 0) on a fin going up), so on a non-planar grid Z is a
+displacement field projected on the normals (:meth:`Modes.from_displacement`).
 Its downwash at each box's 3/4-chord point follows from the boundary
 condition of eq 24b,
 
@@ -44,6 +47,9 @@ from houbolt_tables.surfaces.symmetry import Symmetry
 __all__ = ["Modes", "generalized_forces", "rigid_modes"]
 
 RIGID_MOTIONS = ("heave", "pitch", "roll")
+
+#: Chordwise gap, relative to the two box chords, that separates two surfaces on one strip.
+GAP_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
@@ -171,13 +177,85 @@ class Modes:
         return shape (N,) (one mode) or (N, m). On a grid with a symmetry plane
         they describe the starboard half; ``symmetry`` says how the port half
         moves (as for :meth:`from_values`).
+
+        Raises
+        ------
+        ValueError
+            On a grid with a surface that is not horizontal (dihedral, a fin), where
+            (x, y) does not give a point and Z is along a normal that is not z: use
+            :meth:`from_displacement` (a displacement field in x, y, z) or
+            :meth:`from_values`.
         """
+        if not all(f.horizontal for f in grid.frames):
+            raise ValueError(
+                f"Modes.from_function gives Z(x, y) up, but grid {grid!r} has surfaces that "
+                "are not horizontal (frames "
+                + ", ".join(repr(f) for f in grid.frames if not f.horizontal)
+                + "): use Modes.from_displacement with a displacement field d(x, y, z) "
+                "(projected on each box's normal) or Modes.from_values"
+            )
+        # Horizontal frames are canonical (y0 = 0): eta is y.
         (xl, yl), (xd, yd) = grid.load_points.T, grid.downwash_points.T
         return cls.from_values(
             grid,
             z(xl, yl),
             z(xd, yd),
             None if slope is None else slope(xd, yd),
+            names,
+            symmetry=symmetry,
+        )
+
+    @classmethod
+    def from_displacement(
+        cls,
+        grid: BoxGrid,
+        displacement: Callable[[NDArray, NDArray, NDArray], ArrayLike],
+        slope: Callable[[NDArray, NDArray, NDArray], ArrayLike] | None = None,
+        names: Sequence[str] | None = None,
+        *,
+        symmetry: Symmetry | None = None,
+    ) -> Modes:
+        """Modes from a displacement field ``d(x, y, z)``, projected on the box normals.
+
+        Parameters
+        ----------
+        grid : BoxGrid
+            The boxes, in any planes.
+        displacement : callable
+            ``displacement(x, y, z)`` of the global coordinates of the points, arrays of
+            shape (N,), returns the displacement vectors, shape (N, 3) (one mode) or
+            (N, 3, m). Z = d . normal at the load and the downwash points.
+        slope : callable, optional
+            ``slope(x, y, z)`` returns dd/dx likewise; dZ/dx = (dd/dx) . normal at the
+            downwash points (the normal is constant on a box). If omitted, dZ/dx is
+            differenced along each strip as :meth:`from_values` does.
+        names : sequence of str, optional
+            Mode names (default ``mode0``, ``mode1``, ...).
+        symmetry : Symmetry, optional
+            As for :meth:`from_values`.
+
+        Raises
+        ------
+        ValueError
+            If a callable returns a shape other than (N, 3) or (N, 3, m), or the modes do
+            not fit the grid (as for :meth:`from_values`).
+        """
+        normals = grid.normals
+
+        def project(field: Callable, points: NDArray, name: str) -> NDArray[np.float64]:
+            d = np.asarray(field(*points.T), dtype=float)
+            if d.ndim not in (2, 3) or d.shape[:2] != (grid.size, 3):
+                raise ValueError(
+                    f"{name}(x, y, z) returned shape {d.shape}; on {grid.size} boxes it must "
+                    f"return vectors, shape ({grid.size}, 3) or ({grid.size}, 3, modes)"
+                )
+            return np.einsum("nc,nc...->n...", normals, d)
+
+        return cls.from_values(
+            grid,
+            project(displacement, grid.load_points_3d, "displacement"),
+            project(displacement, grid.downwash_points_3d, "displacement"),
+            None if slope is None else project(slope, grid.downwash_points_3d, "slope"),
             names,
             symmetry=symmetry,
         )
@@ -202,9 +280,15 @@ def rigid_modes(grid: BoxGrid, x_axis: float, motions: Sequence[str] = ("heave",
     x_axis : float
         Pitch axis (x, same unit as the grid).
     motions : sequence of {"heave", "pitch", "roll"}
-        ``heave``: Z = 1 (up). ``pitch``: nose up by one radian about
-        x = ``x_axis``, Z = -(x - x_axis). ``roll``: starboard wing down by
-        one radian, Z = -y.
+        Each a displacement field d(x, y, z), projected on the box normals
+        (Z = d . normal, dZ/dx = (dd/dx) . normal, exact for these linear fields):
+        ``heave``: d = (0, 0, 1), up. ``pitch``: nose up by one radian about
+        the line x = ``x_axis``, z = 0 along y, d = (z, 0, -(x - x_axis)).
+        ``roll``: starboard wing down by one radian about the x axis,
+        d = (0, z, -y). On a horizontal surface in z = 0 these are Z = 1,
+        -(x - x_axis) and -y; a fin on the symmetry plane moves sideways under
+        roll (Z = z normal_y, -z for a fin going up) and not at all under heave
+        and pitch.
 
     Returns
     -------
@@ -247,19 +331,28 @@ def rigid_modes(grid: BoxGrid, x_axis: float, motions: Sequence[str] = ("heave",
                 "('roll',)) for one with antisymmetric=True"
             )
         symmetry = Symmetry.ANTISYMMETRIC if rolls else Symmetry.SYMMETRIC
-    shapes = {
-        "heave": (lambda x, y: np.ones_like(x), lambda x, y: np.zeros_like(x)),
-        "pitch": (lambda x, y: -(x - x_axis), lambda x, y: -np.ones_like(x)),
-        "roll": (lambda x, y: -y, lambda x, y: np.zeros_like(x)),
-    }
+    normal = grid.normals.T
 
-    def z(x, y):
-        return np.column_stack([shapes[m][0](x, y) for m in motions])
+    def project(d: tuple[NDArray | float, NDArray | float, NDArray | float]) -> NDArray:
+        # Written out rather than einsum: on a horizontal surface in z = 0 the terms
+        # with a zero normal component vanish exactly, leaving Z = 1, -(x - x_axis), -y.
+        return d[0] * normal[0] + d[1] * normal[1] + d[2] * normal[2]
 
-    def slope(x, y):
-        return np.column_stack([shapes[m][1](x, y) for m in motions])
+    def deflections(points: NDArray) -> NDArray:
+        x, y, z = points.T
+        fields = {"heave": (0.0, 0.0, 1.0), "pitch": (z, 0.0, -(x - x_axis)), "roll": (0.0, z, -y)}
+        return np.column_stack([np.broadcast_to(project(fields[m]), x.shape) for m in motions])
 
-    return Modes.from_function(grid, z, slope, motions, symmetry=symmetry)
+    rates = {"heave": (0.0, 0.0, 0.0), "pitch": (0.0, 0.0, -1.0), "roll": (0.0, 0.0, 0.0)}
+    slope = np.column_stack([project(rates[m]) for m in motions])
+    return Modes.from_values(
+        grid,
+        deflections(grid.load_points_3d),
+        deflections(grid.downwash_points_3d),
+        slope,
+        motions,
+        symmetry=symmetry,
+    )
 
 
 def generalized_forces(
@@ -350,19 +443,38 @@ def _columns(values: ArrayLike) -> NDArray[np.float64]:
 
 
 def _strip_slope(grid: BoxGrid, load_z: NDArray, downwash_z: NDArray) -> NDArray[np.float64]:
-    """dZ/dx at the downwash points from Z at all points of each strip."""
+    """dZ/dx at the downwash points from Z at all points of each strip.
+
+    A strip here is one surface's: a (frame, strip index) pair, cut where its boxes leave a
+    chordwise gap. Coplanar surfaces (a wing and a coplanar tail) share one frame and one
+    strip lattice, so only the gap between the wing's trailing edge and the tail's leading
+    edge tells them apart; differenced across it, a mode that moves the two differently
+    (a tail mode, an elevator) would get a wrong slope at both ends.
+    """
     slope = np.empty_like(downwash_z)
     n = grid.size
-    x = np.concatenate([grid.load_points[:, 0], grid.downwash_points[:, 0]])
+    xl = grid.load_points[:, 0]
+    # Box edges from the load point at 1/4 of the box chord.
+    leading, trailing = xl - 0.25 * grid.chords, xl + 0.75 * grid.chords
+    boxes = np.lexsort((xl, grid.strip, grid.surface))
+    same = (np.diff(grid.surface[boxes]) == 0) & (np.diff(grid.strip[boxes]) == 0)
+    gap = leading[boxes[1:]] - trailing[boxes[:-1]]
+    touch = gap <= GAP_TOLERANCE * (grid.chords[boxes[1:]] + grid.chords[boxes[:-1]])
+    piece = np.empty(n, dtype=np.int64)
+    piece[boxes] = np.concatenate([[0], np.cumsum(~(same & touch))])
+    x = np.concatenate([xl, grid.downwash_points[:, 0]])
     z = np.concatenate([load_z, downwash_z])
-    strips = np.concatenate([grid.strip, grid.strip])
-    for s in np.unique(grid.strip):
-        points = np.flatnonzero(strips == s)
-        points = points[np.argsort(x[points], kind="stable")]
+    group = np.concatenate([piece, piece])
+    order = np.lexsort((x, group))
+    bounds = np.flatnonzero(np.diff(group[order])) + 1
+    for points in np.split(order, bounds):
         if len(points) < 3:
+            box = points[0] % n
+            where = f" of surface {grid.surface[box]}" if len(grid.frames) > 1 else ""
             raise ValueError(
-                f"strip {s} has one box: dZ/dx cannot be differenced from two points; "
-                "pass downwash_slope"
+                f"strip {grid.strip[box]}{where} has one box (box {box}, with no box touching "
+                "it chordwise): dZ/dx cannot be differenced from two points; pass "
+                "downwash_slope"
             )
         gradient = np.gradient(z[points], x[points], axis=0, edge_order=2)
         downwash = points >= n

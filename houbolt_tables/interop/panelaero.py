@@ -15,7 +15,8 @@ unit), this package's is ``k = omega ref_chord / (2 U)``, so panelaero is called
 
 panelaero lays out full-span lifting surfaces only: a grid with a symmetry plane or a
 two-dimensional airfoil grid is refused rather than given a layout that means something
-else to it.
+else to it. Its panels may lie in any plane (dihedral, fins): :func:`aerogrid` builds them
+from the grid's frames.
 """
 
 from __future__ import annotations
@@ -32,11 +33,13 @@ __all__ = ["aerogrid", "normalwash_matrix"]
 def aerogrid(grid: BoxGrid) -> dict[str, NDArray[np.float64] | int]:
     """The grid as panelaero's ``aerogrid`` dict: the same boxes, load and downwash points.
 
-    Every box becomes one panelaero panel in the plane z = 0. Its bound vortex (the
-    doublet line of the doublet lattice) runs across the box's strip at the x of its load
-    point: Scheme I spreads each box's load uniformly across the strip at the 1/4 chord, so
-    on a swept or tapered planform the line is unswept, as the strip-averaged kernel has
-    it.
+    Every box becomes one panelaero panel in the plane of its surface's frame (z = 0 on a
+    planar grid). Its bound vortex (the doublet line of the doublet lattice) runs across
+    the box's strip at the x of its load point, along the frame's span direction: Scheme I
+    spreads each box's load uniformly across the strip at the 1/4 chord, so on a swept or
+    tapered planform the line is unswept, as the strip-averaged kernel has it. Its ends run
+    from the smaller eta to the larger, so that panelaero's normal (x cross P1->P3) is the
+    box's normal.
 
     Parameters
     ----------
@@ -48,14 +51,16 @@ def aerogrid(grid: BoxGrid) -> dict[str, NDArray[np.float64] | int]:
     dict
         A new dict of new arrays on every call, shapes (N, 3) unless stated:
 
-        - ``offset_j``: the downwash points (3/4 chord, strip centre line);
+        - ``offset_j``: the downwash points (3/4 chord, strip centre line), global x, y, z;
         - ``offset_l``: the load points (1/4 chord, strip centre line), where the doublet
           lattice sends from;
         - ``offset_k``: the load points again, where panelaero applies each panel's
           force (its loads read it, the matrices do not);
         - ``offset_P1``, ``offset_P3``: the ends of the bound vortex, the load point
-          moved to the port and starboard edges of its strip (y -+ strip_width / 2);
-        - ``N``: unit normals, (0, 0, 1), up;
+          moved to the edges of its strip, -+ (strip_width / 2) span direction (eta -+
+          strip_width / 2; on a planar grid the port and starboard edges, y -+
+          strip_width / 2);
+        - ``N``: the box normals (``BoxGrid.normals``; (0, 0, 1), up, on a planar grid);
         - ``A``, ``l``: (N,) box areas and chords;
         - ``n``: the number of boxes N.
 
@@ -84,21 +89,20 @@ def aerogrid(grid: BoxGrid) -> dict[str, NDArray[np.float64] | int]:
             "panelaero's lattices are of finite span: compare a finite-span grid "
             "(Planform.grid) instead"
         )
-    n, half = grid.size, 0.5 * grid.strip_width
-    z = np.zeros(n)
-    (xl, yl), (xd, yd) = grid.load_points.T, grid.downwash_points.T
-    # column_stack and copy make new arrays on every call: the in-place rescaling of one
-    # panelaero call cannot reach the grid or another call's input.
+    load, half = grid.load_points_3d, 0.5 * grid.strip_width * grid.span_directions
+    # Arithmetic and copy make new arrays on every call: the in-place rescaling of one
+    # panelaero call cannot reach the grid or another call's input. On a planar grid the
+    # span direction is (0, 1, 0) exactly, so the ends are (x, y -+ width/2, 0) exactly.
     return {
-        "offset_j": np.column_stack([xd, yd, z]),
-        "offset_l": np.column_stack([xl, yl, z]),
-        "offset_k": np.column_stack([xl, yl, z]),
-        "offset_P1": np.column_stack([xl, yl - half, z]),
-        "offset_P3": np.column_stack([xl, yl + half, z]),
-        "N": np.tile([0.0, 0.0, 1.0], (n, 1)),
+        "offset_j": grid.downwash_points_3d.copy(),
+        "offset_l": load.copy(),
+        "offset_k": load.copy(),
+        "offset_P1": load - half,
+        "offset_P3": load + half,
+        "N": grid.normals.copy(),
         "A": grid.areas.copy(),
         "l": grid.chords.copy(),
-        "n": n,
+        "n": grid.size,
     }
 
 

@@ -1,1 +1,2 @@
-"""Lifting surfaces: planforms, their box grids (Scheme I), and symmetry."""
+"""Lifting surfaces: planforms, their box grids (Scheme I), the planes they lie in
+(frames, for non-planar configurations), and symmetry."""

@@ -2,7 +2,9 @@
 
 A trapezoidal planform half is cut into spanwise strips of equal width lambda and each
 strip chordwise into boxes; tapered and swept wings give sheared boxes, whose edges
-follow lines of constant fraction of the local chord. An airfoil is the
+follow lines of constant fraction of the local chord. A planform may have dihedral (up
+to a vertical fin) and its root anywhere (``origin``): its boxes then lie in the plane of
+a :class:`~houbolt_tables.surfaces.frame.SurfaceFrame`. An airfoil is the
 two-dimensional (infinite-span) problem: one strip, per unit span. Coordinates and
 strip numbering are those of :mod:`houbolt_tables.surfaces.grid`.
 """
@@ -15,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from houbolt_tables.surfaces.frame import TOLERANCE, SurfaceFrame
 from houbolt_tables.surfaces.grid import AirfoilGrid, BoxGrid
 from houbolt_tables.surfaces.symmetry import Symmetry
 
@@ -50,28 +53,54 @@ def _divisions(chordwise: int, chord_divisions: Sequence[float] | None) -> NDArr
 
 @dataclass(frozen=True)
 class Planform:
-    """A trapezoidal wing half: root at y = 0, leading edge of the root at x = 0.
+    """A trapezoidal surface half: a wing half, a tail half or a fin.
+
+    Its own coordinates are (x, eta): the leading edge of the root at ``origin``, eta the
+    distance from the root along the span direction (0, cos G, sin G) of dihedral G.
 
     Attributes
     ----------
     root_chord, tip_chord : float
-        Chords at y = 0 and y = semispan (same length unit throughout).
+        Chords at eta = 0 and eta = semispan (same length unit throughout).
     semispan : float
-        Span of one half.
+        Span of one half along the span direction (a fin's height).
     sweep_le_deg : float
         Leading-edge sweep in degrees (positive aft), within +-80.
+    dihedral_deg : float
+        Dihedral G in degrees, within [-90, 90]: 0 a horizontal surface, 90 a vertical
+        fin going up, -90 a ventral fin going down.
+    origin : tuple of 3 float
+        (x, y, z) of the leading edge of the root.
     """
 
     root_chord: float
     tip_chord: float
     semispan: float
     sweep_le_deg: float = 0.0
+    dihedral_deg: float = 0.0
+    origin: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
-        for name in ("root_chord", "tip_chord", "semispan", "sweep_le_deg"):
+        for name in ("root_chord", "tip_chord", "semispan", "sweep_le_deg", "dihedral_deg"):
             value = getattr(self, name)
             if not np.isfinite(value):
                 raise ValueError(f"{name} must be finite, got {value!r}")
+        origin = np.asarray(self.origin)
+        if (
+            origin.shape != (3,)
+            or origin.dtype.kind not in "iuf"
+            or not np.all(np.isfinite(origin))
+        ):
+            raise ValueError(
+                f"origin must be three finite numbers (x, y, z) of the root's leading edge, "
+                f"got {self.origin!r}"
+            )
+        object.__setattr__(self, "origin", tuple(float(v) + 0.0 for v in origin))
+        if abs(self.dihedral_deg) > 90.0:
+            raise ValueError(
+                f"dihedral_deg = {self.dihedral_deg:g} is outside [-90, 90]: 90 is a fin "
+                "going up, -90 a ventral fin going down"
+            )
         if self.root_chord <= 0 or self.tip_chord <= 0:
             raise ValueError(
                 f"chords must be positive, got root {self.root_chord:g}, tip {self.tip_chord:g}"
@@ -90,10 +119,17 @@ class Planform:
 
     @classmethod
     def trapezoid(
-        cls, root_chord: float, tip_chord: float, semispan: float, sweep_le_deg: float = 0.0
+        cls,
+        root_chord: float,
+        tip_chord: float,
+        semispan: float,
+        sweep_le_deg: float = 0.0,
+        dihedral_deg: float = 0.0,
+        origin: tuple[float, float, float] = (0.0, 0.0, 0.0),
     ) -> Planform:
-        """A tapered, optionally swept, wing half."""
-        return cls(root_chord, tip_chord, semispan, sweep_le_deg)
+        """A tapered, optionally swept, surface half, with dihedral ``dihedral_deg`` and the
+        leading edge of its root at ``origin`` (see the attributes)."""
+        return cls(root_chord, tip_chord, semispan, sweep_le_deg, dihedral_deg, origin)
 
     @property
     def area(self) -> float:
@@ -101,11 +137,12 @@ class Planform:
         return 0.5 * (self.root_chord + self.tip_chord) * self.semispan
 
     def leading_edge(self, y: NDArray) -> NDArray:
-        """x of the leading edge at span station |y|."""
+        """x of the leading edge at span station |y| (the distance eta from the root),
+        from the root's leading edge (``origin`` not added)."""
         return np.tan(np.radians(self.sweep_le_deg)) * np.abs(y)
 
     def chord(self, y: NDArray) -> NDArray:
-        """Local chord at span station |y|."""
+        """Local chord at span station |y| (the distance eta from the root)."""
         return self.root_chord + (self.tip_chord - self.root_chord) * np.abs(y) / self.semispan
 
     def grid(
@@ -141,6 +178,21 @@ class Planform:
         Returns
         -------
         BoxGrid
+            ``origin[0]`` added to every x. Dihedral 0: one frame
+            ``SurfaceFrame(0, origin[2], 0)``, strip s centred at y = (s + 1/2) width
+            (the half's strips moved out by origin[1] / width). Dihedral G != 0: the
+            starboard half in ``SurfaceFrame(origin[1], origin[2], G)`` (frame 0), strips
+            0 .. spanwise - 1 at eta = (s + 1/2) width from the root; the full span adds
+            the port half, its mirror image, in the mirrored frame (frame 1) on strips
+            -spanwise .. -1 (eta < 0 there).
+
+        Raises
+        ------
+        ValueError
+            For bad counts or divisions; a horizontal surface whose ``origin[1]`` is not a
+            whole number of strip widths, or is < 0 where the grid has a symmetry plane
+            (or where the full span would overlap its image); a full span of a surface on
+            the symmetry plane (a fin at origin[1] = 0 has no mirror image).
         """
         edges = _divisions(chordwise, chord_divisions)
         if not isinstance(spanwise, int | np.integer) or spanwise < 1:
@@ -156,23 +208,79 @@ class Planform:
                 )
             half = True
         width = self.semispan / spanwise
-        strips = np.arange(0 if half else -spanwise, spanwise)
-        y = (strips + 0.5) * width
-        le = self.leading_edge(y)[:, None]
-        chord = self.chord(y)[:, None]
+        # Strips in the planform's own numbering: eta = (s + 1/2) width from the root,
+        # s < 0 on the port half (the starboard half mirrored about y = 0).
+        own = np.arange(0 if half else -spanwise, spanwise)
+        station = (own + 0.5) * width
+        x0, y0, z0 = self.origin
+        if self.dihedral_deg == 0:
+            offset = _strip_offset(y0, width, spanwise, half, symmetry is not Symmetry.NONE)
+            # Strip s of the starboard half moves out by offset, its image s' = -s - 1 by
+            # as much to port, so that the halves stay mirror images about y = 0.
+            strips = own + np.where(own >= 0, offset, -offset)
+            eta = (strips + 0.5) * width if offset else station
+            frames = (SurfaceFrame(0.0, z0, 0.0),)
+            surface = np.zeros(len(own), dtype=np.int64)
+        else:
+            starboard = SurfaceFrame(y0, z0, self.dihedral_deg)
+            if not half and starboard.on_symmetry_plane:
+                raise ValueError(
+                    f"a surface on the symmetry plane (dihedral_deg = {self.dihedral_deg:g}, "
+                    "origin[1] = 0: a fin on the centre line) has no mirror image to make a "
+                    "full span of (symmetric=False): build it with symmetry=Symmetry.NONE "
+                    "(or a symmetry plane) and combine it with the other surfaces"
+                )
+            strips, eta = own, station
+            frames = (starboard,) if half else (starboard, starboard.mirrored())
+            surface = (own < 0).astype(np.int64)
+        le = x0 + self.leading_edge(station)[:, None]
+        chord = self.chord(station)[:, None]
         start = le + chord * edges[:-1]
         eps = chord * np.diff(edges)
         shape = (len(strips), len(edges) - 1)
-        yy = np.broadcast_to(y[:, None], shape).ravel()
+        along = np.broadcast_to(eta[:, None], shape).ravel()
         return BoxGrid(
-            load_points=np.column_stack([(start + 0.25 * eps).ravel(), yy]),
-            downwash_points=np.column_stack([(start + 0.75 * eps).ravel(), yy]),
+            load_points=np.column_stack([(start + 0.25 * eps).ravel(), along]),
+            downwash_points=np.column_stack([(start + 0.75 * eps).ravel(), along]),
             areas=(eps * width).ravel(),
             chords=np.broadcast_to(eps, shape).ravel().copy(),
             strip=np.broadcast_to(strips[:, None], shape).ravel().astype(np.int64),
             strip_width=float(width),
             symmetry=symmetry,
+            surface=np.repeat(surface, shape[1]),
+            frames=frames,
         )
+
+
+def _strip_offset(y0: float, width: float, spanwise: int, half: bool, plane: bool) -> int:
+    """The strips by which a horizontal surface rooted at y = ``y0`` lies outboard of y = 0.
+
+    Every horizontal surface shares the lattice y = (s + 1/2) width (its frame is
+    canonical, root on y = 0), so ``y0`` must be a whole number of strip widths. ``half``:
+    the half alone (no port half made here); ``plane``: the grid has a symmetry plane.
+    """
+    shift = y0 / width
+    whole = round(shift)
+    if abs(shift - whole) > TOLERANCE * max(1.0, abs(shift)):
+        low, high = np.floor(shift) * width, np.ceil(shift) * width
+        raise ValueError(
+            f"origin[1] = {y0:g} is {shift:.9g} strip widths (semispan / spanwise = "
+            f"{width:g}), not a whole number: a horizontal surface's strips lie on the "
+            f"lattice y = (s + 1/2) width; move the root to origin[1] = {low:g} or "
+            f"{high:g}, or choose semispan and spanwise so that the width divides {y0:g}"
+        )
+    if plane and whole < 0:
+        raise ValueError(
+            f"origin[1] = {y0:g} < 0 on a grid with a symmetry plane, which holds the "
+            "starboard side only: give origin[1] >= 0 (the image is the port side)"
+        )
+    if not half and -spanwise < whole < 0:
+        raise ValueError(
+            f"origin[1] = {y0:g}: the full span (symmetric=False) mirrors the half about "
+            f"y = 0, and a half from y = {y0:g} to {y0 + spanwise * width:g} would overlap its "
+            "image; give origin[1] >= 0 (or build the half alone with symmetry=Symmetry.NONE)"
+        )
+    return int(whole)
 
 
 @dataclass(frozen=True)

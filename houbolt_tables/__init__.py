@@ -2,8 +2,9 @@
 tables of Houbolt's strip-averaged modified kernel (AFFDL-TR-69-2).
 
 The runtime opens the tables (numpy, h5py; scipy for linear algebra and special
-functions, numba for the compiled lookup) and never needs quadrature: the tables
-are made by the separate ``tablegen`` package. Subpackages: ``kernels`` (closed
+functions, numba for the compiled lookup) and never needs scipy.integrate: the
+tables are made by the separate ``tablegen`` package, and the kernel between
+surfaces in different planes uses Gauss rules of its own. Subpackages: ``kernels`` (closed
 forms), ``lookup`` (table files and lookup), ``surfaces`` (planforms, grids,
 symmetry), ``aero`` (matrices, loads, modes), ``aeroelastic`` (structural models,
 generalized forces over (M, k), flutter, gust, control surfaces), ``interop`` (other tools).
@@ -15,6 +16,7 @@ from houbolt_tables.aero.loads import (
     AeroMatrix,
     lift_coefficient,
     moment_coefficient,
+    side_force_coefficient,
     solve,
     span_loading,
 )
@@ -94,6 +96,7 @@ __all__ = [
     "recommend_grid",
     "richardson",
     "rigid_modes",
+    "side_force_coefficient",
     "solve",
     "span_loading",
     "surface_spline",

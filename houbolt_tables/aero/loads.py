@@ -21,7 +21,14 @@ from houbolt_tables.lookup.strip.table import KernelTable
 from houbolt_tables.surfaces.grid import BoxGrid
 from houbolt_tables.surfaces.symmetry import Symmetry
 
-__all__ = ["AeroMatrix", "lift_coefficient", "moment_coefficient", "solve", "span_loading"]
+__all__ = [
+    "AeroMatrix",
+    "lift_coefficient",
+    "moment_coefficient",
+    "side_force_coefficient",
+    "solve",
+    "span_loading",
+]
 
 
 class AeroMatrix:
@@ -236,13 +243,29 @@ def _pressures(grid: BoxGrid, dcp: ArrayLike) -> NDArray:
 
 
 def lift_coefficient(grid: BoxGrid, dcp: ArrayLike, ref_area: float | None = None) -> NDArray:
-    """``CL = sum(dCp area) / ref_area`` (the whole wing for a symmetric grid).
+    """``CL = sum(dCp area n_z) / ref_area`` (the whole wing for a symmetric grid).
 
-    ``ref_area`` defaults to the area of the boxes (both halves for a grid with a
-    symmetry plane; per unit span, the chord, for an airfoil).
+    Each box's load acts along its normal, so a box with dihedral G lifts by cos G and a
+    fin not at all (:func:`side_force_coefficient`). ``ref_area`` defaults to the area of
+    the boxes (both halves for a grid with a symmetry plane; per unit span, the chord, for
+    an airfoil).
     """
     dcp = _pressures(grid, dcp)
-    return _whole(grid) * np.tensordot(grid.areas, dcp, axes=(0, 0)) / _area(grid, ref_area)
+    weights = grid.areas * grid.normals[:, 2]
+    return _whole(grid) * np.tensordot(weights, dcp, axes=(0, 0)) / _area(grid, ref_area)
+
+
+def side_force_coefficient(grid: BoxGrid, dcp: ArrayLike, ref_area: float | None = None) -> NDArray:
+    """``CY = sum(dCp area n_y) / ref_area``, positive to starboard: the side force of
+    fins and of dihedral. On a grid with a symmetry plane the sum is doubled, as for
+    :func:`lift_coefficient`: in antisymmetric motion that is the whole aircraft's side
+    force (a fin on the plane of symmetry carries half its load on the half grid); in
+    symmetric motion the halves' side forces cancel, and this is twice the starboard
+    half's.
+    """
+    dcp = _pressures(grid, dcp)
+    weights = grid.areas * grid.normals[:, 1]
+    return _whole(grid) * np.tensordot(weights, dcp, axes=(0, 0)) / _area(grid, ref_area)
 
 
 def moment_coefficient(
@@ -289,7 +312,8 @@ def moment_coefficient(
     ref_chord = _validate.positive("ref_chord", ref_chord)
     if not np.isfinite(x_axis):
         raise ValueError(f"x_axis must be finite, got {x_axis!r}")
-    arm = x_axis - grid.load_points[:, 0]
+    # Loads act along the normals: only their z part pitches (a fin's does not).
+    arm = (x_axis - grid.load_points[:, 0]) * grid.normals[:, 2]
     return (
         _whole(grid)
         * np.tensordot(grid.areas * arm, dcp, axes=(0, 0))

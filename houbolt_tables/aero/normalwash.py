@@ -27,6 +27,7 @@ from numpy.typing import NDArray
 
 from houbolt_tables import _validate
 from houbolt_tables.aero.guidance import recommend_grid
+from houbolt_tables.aero.nonplanar_assembly import NonPlanarAssembly
 from houbolt_tables.kernels.airfoil import singular_part
 from houbolt_tables.kernels.steady import steady_kbar
 from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
@@ -319,6 +320,18 @@ class MatrixAssembly:
                 "antisymmetric=False"
             )
         self._grid, self._table = grid, table
+        self._nonplanar = None
+        if not grid.planar:
+            self._nonplanar = NonPlanarAssembly(
+                grid,
+                lambda sub, anti: MatrixAssembly(
+                    sub, table, mach=self.machs, k=self.ks, ref_chord=ref_chord,
+                    antisymmetric=anti,
+                ),
+                ref_chord=self._ref_chord,
+                antisymmetric=antisymmetric,
+            )  # fmt: skip
+            return
         if grid.two_dimensional:
             _check_airfoil_domain(table, grid, self.machs, self.ks, self._ref_chord)
             _warn_if_coarse(grid, self.machs, self.ks, self._ref_chord, stacklevel=4)
@@ -365,6 +378,9 @@ class MatrixAssembly:
         from houbolt_tables.lookup import compiled
 
         grid, table = self._grid, self._table
+        if self._nonplanar is not None:
+            self._nonplanar.fill(out, mach, k)
+            return
         if grid.two_dimensional:
             omega_over_u = np.array([2.0 * k / self._ref_chord])
             out[...] = _airfoil_matrices(grid, table, np.array([mach]), omega_over_u)[0, 0]

@@ -1,0 +1,344 @@
+"""Influence of a box on a receiver in another plane: the exact non-planar kernel.
+
+Between surfaces in different planes (a fin and a T-tail, a tail below the wing, the two
+halves of a wing with dihedral) the strip-averaged kernel of Scheme I does not apply: it
+is tabulated for a load and a receiver in one plane. This module computes the same
+quantity for any pair (docs/theory.md §12): the normalwash ``w/U`` at a receiver (3/4
+chord, strip centre, normal n_r) of box j's load, spread uniformly across its strip at its
+1/4 chord along the strip's span direction, acting along its normal n_s. In one plane this
+is exactly Scheme I's entry ``0.5 F_n(X) eps / lambda`` (docs/theory.md §7).
+
+The entry is split as the doublet lattice splits it, but nothing is fitted:
+
+- the steady part is the horseshoe vortex of the line load (bound leg on the line,
+  trailing legs downstream), in Prandtl-Glauert coordinates, by Biot-Savart: exact;
+- the oscillatory increment ``K(k) - K(0)`` of the non-planar kernel (Landahl's, with the
+  geometric factors T1 = n_r . n_s and T2 = (rho . n_r)(rho . n_s)) is integrated across
+  the line by Gauss-Legendre quadrature, with more nodes for receivers near the line.
+
+The kernel needs Landahl's integrals I1 and I2 (u1, k1), which follow exactly from
+``I0 = int_u1^inf (1 - u/sqrt(1+u^2)) exp(-i k1 u) du`` and ``J0`` (the same with a
+factor u) by integration by parts. With ``u = sinh(tau)`` their integrands are entire in
+tau, so the path to infinity can turn into the lower half plane, where they decay
+instead of oscillating: down to ``Im tau = -pi/2`` and along it. Along one strip the boxes
+share the receiver's spanwise offset, so their I0, J0 differ only by the integral between
+their u1: the most downstream box takes the contour, the others add short segments.
+
+Compiled with numba on first use and cached on disk, as :mod:`houbolt_tables.lookup.compiled`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_PANEL = 8
+NODES, WEIGHTS = np.polynomial.legendre.leggauss(_PANEL)
+_NODES4, _WEIGHTS4 = np.polynomial.legendre.leggauss(4)
+_SPAN_ORDERS = (2, 3, 4, 6, 8, 12, 16, 24)
+# Spanwise rules, padded into one array: row r holds the nodes of _SPAN_ORDERS[r].
+SPAN_NODES = np.zeros((len(_SPAN_ORDERS), max(_SPAN_ORDERS)))
+SPAN_WEIGHTS = np.zeros_like(SPAN_NODES)
+for _row, _order in enumerate(_SPAN_ORDERS):
+    SPAN_NODES[_row, :_order], SPAN_WEIGHTS[_row, :_order] = np.polynomial.legendre.leggauss(_order)
+SPAN_ORDERS = np.array(_SPAN_ORDERS, dtype=np.int64)
+LANDAHL_SIGN = -1.0
+# Integrands below exp(-_CUT) of their scale are dropped (1e-17).
+_CUT = 40.0
+
+
+@numba.njit(cache=True, inline="always")
+def _exp_minus_asinh(u):
+    """exp(-asinh u) = sqrt(1 + u^2) - u, without cancellation for u > 0."""
+    c = math.sqrt(1.0 + u * u)
+    return 1.0 / (c + u) if u > 0 else c - u
+
+
+@numba.njit(cache=True)
+def tail_integrals(u1, k, nodes, weights):
+    """(I0, J0) from u1 to infinity for k > 0, by the deformed contour.
+
+    ``I0 = int e^{-tau} e^{-i k sinh tau} dtau`` and ``J0 = int sinh(tau) e^{-tau} ...``
+    from tau1 = asinh(u1): down the vertical leg tau1 - i theta (theta to pi/2), where the
+    integrand decays like exp(-k cosh(tau1) sin theta), then along Im tau = -pi/2, where
+    it is real and decays like exp(-k cosh s). Both legs are cut where the integrand has
+    fallen below exp(-40) and integrated by 8-point Gauss panels growing geometrically
+    from the scale of the decay.
+    """
+    c1 = math.sqrt(1.0 + u1 * u1)
+    v1 = _exp_minus_asinh(u1)
+    kc = k * c1
+    i0 = 0j
+    j0 = 0j
+    # Vertical leg: theta in [0, pi/2].
+    half_pi = 0.5 * math.pi
+    lo = 0.0
+    hi = min(half_pi, 1.0 / kc)
+    while lo < half_pi and kc * math.sin(lo) < _CUT:
+        mid = 0.5 * (hi + lo)
+        rad = 0.5 * (hi - lo)
+        for q in range(nodes.size):
+            th = mid + rad * nodes[q]
+            amp = math.exp(-kc * math.sin(th))
+            phase = -k * u1 * math.cos(th)
+            e = amp * complex(math.cos(phase), math.sin(phase))
+            rot = complex(math.cos(th), math.sin(th))
+            w = rad * weights[q]
+            # dtau = -i dtheta; e^{-tau} = v1 e^{i theta}; sinh(tau) e^{-tau} = (1 - e^{-2 tau})/2.
+            i0 += -1j * w * v1 * rot * e
+            j0 += -1j * w * 0.5 * (1.0 - v1 * v1 * rot * rot) * e
+        lo = hi
+        hi = min(half_pi, 2.0 * hi)
+    # Horizontal leg, v = e^{-s} in (0, v1]: i int exp(-k (v + 1/v)/2) dv and
+    # int (1 + v^2)/(2 v) exp(-k (v + 1/v)/2) dv.
+    v_lo = 0.5 * k / _CUT
+    v_hi = min(v1, 2.0 * _CUT / k)
+    # Its integrand is at most exp(-k cosh tau1), at v = v1.
+    if v_lo < v_hi and kc < _CUT:
+        b = v_hi
+        while b > v_lo:
+            a = max(0.25 * b, v_lo)
+            mid = 0.5 * (a + b)
+            rad = 0.5 * (b - a)
+            for q in range(nodes.size):
+                v = mid + rad * nodes[q]
+                e = math.exp(-0.5 * k * (v + 1.0 / v)) * rad * weights[q]
+                i0 += 1j * e
+                j0 += (1.0 + v * v) / (2.0 * v) * e
+            b = a
+    return i0, j0
+
+
+@numba.njit(cache=True)
+def segment_integrals(ua, ub, k, nodes, weights):
+    """(int g e^{-iku} du, int u g e^{-iku} du) over [ua, ub], g = 1 - u/sqrt(1+u^2).
+
+    In tau = asinh(u) the integrands are e^{-tau} e^{-ik sinh tau} (times sinh tau), smooth
+    and slowly varying: Gauss panels of at most 0.75 in tau and 2 radians of phase.
+    """
+    ta = math.asinh(ua)
+    tb = math.asinh(ub)
+    reach = max((tb - ta) / 0.75, k * (ub - ua) / 2.0)
+    panels = max(1, math.ceil(reach))
+    # Short panels take the 4-point rule: its error there is below 1e-11.
+    few = reach < 0.4
+    step = (tb - ta) / panels
+    i0 = 0j
+    j0 = 0j
+    for p in range(panels):
+        mid = ta + (p + 0.5) * step
+        rad = 0.5 * step
+        for q in range(4 if few else nodes.size):
+            if few:
+                node, weight = _NODES4[q], _WEIGHTS4[q]
+            else:
+                node, weight = nodes[q], weights[q]
+            t = mid + rad * node
+            u = math.sinh(t)
+            e = math.exp(-t) * rad * weight
+            z = e * complex(math.cos(k * u), -math.sin(k * u))
+            i0 += z
+            j0 += u * z
+    return i0, j0
+
+
+@numba.njit(cache=True, inline="always")
+def _g(u, c):
+    """1 - u/sqrt(1 + u^2) without cancellation (c = sqrt(1 + u^2))."""
+    return 1.0 / (c * (c + u)) if u > 0 else 1.0 - u / c
+
+
+@numba.njit(cache=True, inline="always")
+def _increment(i0, j0, u1, k1, x0, r1, big_r, mach, beta2, t1, t2, omega_over_u):
+    """K(k) - K(0) of Landahl's kernel from its I0, J0 (the steady part is the
+    horseshoe's): ``e^{-i w x0/U} (K1 T1 + K2 T2 / r1^2) / r1^2``."""
+    c = math.sqrt(1.0 + u1 * u1)
+    g = _g(u1, c)
+    ph = -k1 * u1
+    e1 = complex(math.cos(ph), math.sin(ph))
+    i1 = g * e1 - 1j * k1 * i0
+    i2x3 = ((2.0 + 1j * k1 * u1) * g - u1 / c**3) * e1 - 1j * k1 * i0 + k1 * k1 * j0
+    mr = mach * r1 / big_r
+    k1_ = -i1 - mr * e1 / c
+    k2_ = (
+        i2x3
+        + 1j * k1 * mr * mr * e1 / c
+        + mr * ((1.0 + u1 * u1) * beta2 * (r1 / big_r) ** 2 + 2.0 + mr * u1) * e1 / c**3
+    )
+    k1_0 = -g - mr / c
+    k2_0 = (
+        2.0 * g
+        - u1 / c**3
+        + mr * ((1.0 + u1 * u1) * beta2 * (r1 / big_r) ** 2 + 2.0 + mr * u1) / c**3
+    )
+    wp = -omega_over_u * x0
+    phase = complex(math.cos(wp), math.sin(wp))
+    r2 = r1 * r1
+    return (phase * (k1_ * t1 + k2_ * t2 / r2) - (k1_0 * t1 + k2_0 * t2 / r2)) / r2
+
+
+@numba.njit(cache=True, inline="always")
+def _ray(px, py, pz, ax, ay, az):
+    """Velocity at p of a unit vortex from a along +x to infinity, times 4 pi."""
+    rx, ry, rz = px - ax, py - ay, pz - az
+    h2 = ry * ry + rz * rz
+    r = math.sqrt(rx * rx + h2)
+    f = (1.0 + rx / r) / h2
+    # x_hat cross r = (0, -rz, ry)
+    return 0.0, -rz * f, ry * f
+
+
+@numba.njit(cache=True, inline="always")
+def _segment(px, py, pz, ax, ay, az, bx, by, bz):
+    """Velocity at p of a unit vortex segment a -> b, times 4 pi."""
+    r1x, r1y, r1z = px - ax, py - ay, pz - az
+    r2x, r2y, r2z = px - bx, py - by, pz - bz
+    cx = r1y * r2z - r1z * r2y
+    cy = r1z * r2x - r1x * r2z
+    cz = r1x * r2y - r1y * r2x
+    c2 = cx * cx + cy * cy + cz * cz
+    n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
+    n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
+    r0x, r0y, r0z = bx - ax, by - ay, bz - az
+    f = r0x * (r1x / n1 - r2x / n2) + r0y * (r1y / n1 - r2y / n2) + r0z * (r1z / n1 - r2z / n2)
+    f /= c2
+    return cx * f, cy * f, cz * f
+
+
+@numba.njit(cache=True, inline="always")
+def horseshoe(px, py, pz, nrx, nry, nrz, qx, qy, qz, nsy, nsz, half, beta):
+    """Normalwash per unit circulation, times 4 pi, of the steady line load at q (normal
+    (0, nsy, nsz), half-width ``half``) at p (normal n_r), in Prandtl-Glauert coordinates
+    (x / beta): the bound leg along n_s cross x_hat (so that the lift is along n_s), the
+    trailing legs from its ends to x = +infinity."""
+    # b = n_s x x_hat = (0, nsz, -nsy)
+    ay, az = qy - half * nsz, qz + half * nsy
+    by, bz = qy + half * nsz, qz - half * nsy
+    px = px / beta
+    qx = qx / beta
+    u1 = _ray(px, py, pz, qx, ay, az)
+    u2 = _segment(px, py, pz, qx, ay, az, qx, by, bz)
+    u3 = _ray(px, py, pz, qx, by, bz)
+    return (
+        nrx * (u2[0] + u3[0] - u1[0])
+        + nry * (u2[1] + u3[1] - u1[1])
+        + nrz * (u2[2] + u3[2] - u1[2])
+    )
+
+
+@numba.njit(cache=True, inline="always")
+def _span_order(distance, half):
+    """Row of the spanwise Gauss rule for a receiver ``distance`` from a line of
+    half-width ``half`` (in the spanwise plane): the increment is smooth on the scale of
+    the distance, so the rule grows as the receiver nears the line."""
+    ratio = distance / half
+    if ratio > 6.0:
+        return 0
+    if ratio > 3.0:
+        return 1
+    if ratio > 1.5:
+        return 2
+    if ratio > 0.8:
+        return 3
+    if ratio > 0.4:
+        return 4
+    if ratio > 0.2:
+        return 5
+    if ratio > 0.1:
+        return 6
+    return 7
+
+
+@numba.njit(cache=True, parallel=True)
+def add_block(
+    out, rows, rx, ry, rz, rny, rnz,
+    strip_first, strip_y, strip_z, strip_ny, strip_nz, box_x, box_coeff, box_col,
+    half, omega_over_u, mach, sign, span_nodes, span_weights, span_orders, nodes, weights,
+):  # fmt: skip
+    """Add ``sign`` times the non-planar entries of every receiver (rows, at r with normal
+    (0, rny, rnz)) for the boxes of the sending strips into ``out``.
+
+    Sending strip s holds boxes strip_first[s] .. strip_first[s+1] - 1 in increasing x
+    (box_x: load x; box_coeff: eps / (8 pi) times the caller's factor; box_col: column),
+    its centre line at (strip_y, strip_z), normal (0, strip_ny, strip_nz), half-width
+    ``half`` (the span direction is normal cross x_hat... the line is symmetric, so only
+    its direction's sign is immaterial).
+    """
+    beta2 = 1.0 - mach * mach
+    beta = math.sqrt(beta2)
+    n_strips = strip_first.size - 1
+    for ii in numba.prange(rows.size):
+        i = rows[ii]
+        px, py, pz = rx[ii], ry[ii], rz[ii]
+        nry, nrz = rny[ii], rnz[ii]
+        for s in range(n_strips):
+            first, last = strip_first[s], strip_first[s + 1]
+            qy, qz = strip_y[s], strip_z[s]
+            nsy, nsz = strip_ny[s], strip_nz[s]
+            # The span direction: n = (0, -sin G, cos G) and e = (0, cos G, sin G).
+            ey, ez = nsz, -nsy
+            # Steady part: exact horseshoes.
+            for j in range(first, last):
+                hs = horseshoe(px, py, pz, 0.0, nry, nrz, box_x[j], qy, qz, nsy, nsz, half, beta)
+                out[i, box_col[j]] += sign * box_coeff[j] * hs
+            if omega_over_u == 0.0:
+                continue
+            # Distance in the spanwise plane from the receiver to the line.
+            dy, dz = py - qy, pz - qz
+            along = dy * ey + dz * ez
+            clamped = min(max(along, -half), half)
+            dist = math.hypot(dy - clamped * ey, dz - clamped * ez)
+            row = _span_order(dist, half)
+            order = span_orders[row]
+            # Behind the load the kernel holds the wake's 2-D doublet line,
+            # (e^{-i w x0/U} - 1) W with W = -2 (T1 r1^2 - 2 T2) / r1^4, singular on the
+            # scale of the receiver's distance from the wake sheet: it is subtracted at the
+            # nodes and added back integrated in closed form, 2 (rho . J n_r)/|rho|^2
+            # between the line's ends (J the quarter turn in the spanwise plane).
+            jy, jz = -nrz, nry
+            ay, az = dy + half * ey, dz + half * ez
+            by, bz = dy - half * ey, dz - half * ez
+            w_int = 2.0 * (
+                (by * jy + bz * jz) / (by * by + bz * bz)
+                - (ay * jy + az * jz) / (ay * ay + az * az)
+            )
+            t1 = nry * nsy + nrz * nsz
+            for q in range(order):
+                t = half * span_nodes[row, q]
+                wq = half * span_weights[row, q]
+                y0 = py - (qy + t * ey)
+                z0 = pz - (qz + t * ez)
+                r2 = y0 * y0 + z0 * z0
+                r1 = math.sqrt(r2)
+                t2 = (y0 * nry + z0 * nrz) * (y0 * nsy + z0 * nsz)
+                wake = -2.0 * (t1 * r2 - 2.0 * t2) / (r2 * r2)
+                k1 = omega_over_u * r1
+                i0 = 0j
+                j0 = 0j
+                u_prev = 0.0
+                for j in range(last - 1, first - 1, -1):
+                    x0 = px - box_x[j]
+                    big_r = math.sqrt(x0 * x0 + beta2 * r2)
+                    u1 = (mach * big_r - x0) / (beta2 * r1)
+                    if j == last - 1:
+                        i0, j0 = tail_integrals(u1, k1, nodes, weights)
+                    else:
+                        di, dj = segment_integrals(u1, u_prev, k1, nodes, weights)
+                        i0 += di
+                        j0 += dj
+                    u_prev = u1
+                    dk = _increment(
+                        i0, j0, u1, k1, x0, r1, big_r, mach, beta2, t1, t2, omega_over_u
+                    )
+                    if x0 > 0.0:
+                        wp = -omega_over_u * x0
+                        dk -= (complex(math.cos(wp), math.sin(wp)) - 1.0) * wake
+                    out[i, box_col[j]] += sign * LANDAHL_SIGN * box_coeff[j] * wq * dk
+            for j in range(first, last):
+                x0 = px - box_x[j]
+                if x0 > 0.0:
+                    wp = -omega_over_u * x0
+                    dk = (complex(math.cos(wp), math.sin(wp)) - 1.0) * w_int
+                    out[i, box_col[j]] += sign * LANDAHL_SIGN * box_coeff[j] * dk

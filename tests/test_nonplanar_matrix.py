@@ -1,0 +1,286 @@
+"""Matrices of surfaces in several planes (issue 13): the non-planar kernel against the
+generator's exact planar kernel where the two meet, the steady vortex lattice, panelaero's
+doublet lattice, the limits (a tail that sinks into the wing plane, dihedral that goes to
+zero, a biplane whose gap grows) and the symmetry plane with a fin on it."""
+
+from __future__ import annotations
+
+import itertools
+import warnings
+
+import numpy as np
+import pytest
+
+from houbolt_tables import (
+    BoxGrid,
+    Planform,
+    Symmetry,
+    lift_coefficient,
+    load_table,
+    normalwash_matrix,
+    side_force_coefficient,
+    solve,
+)
+from houbolt_tables.interop import panelaero
+from houbolt_tables.kernels import nonplanar
+
+NONE = Symmetry.NONE
+
+
+@pytest.fixture(scope="module")
+def table():
+    return load_table()
+
+
+def _matrix(grid, table, **kw):
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)  # Section VII's coarse-grid advice
+        return normalwash_matrix(grid, table, ref_chord=1.0, **kw)
+
+
+def _entry(receiver, r_normal, load, s_normal, lam, eps, omega_over_u, mach):
+    """One entry by the compiled kernel: receiver point and normal, load point and normal."""
+    out = np.zeros((1, 1), complex)
+    nonplanar.add_block(
+        out, np.array([0]), *(np.array([v]) for v in receiver), np.array([r_normal[1]]),
+        np.array([r_normal[2]]), np.array([0, 1]), np.array([load[1]]), np.array([load[2]]),
+        np.array([s_normal[1]]), np.array([s_normal[2]]), np.array([load[0]]),
+        np.array([eps / (8 * np.pi)]), np.array([0]), lam / 2, omega_over_u, mach, 1.0,
+        nonplanar.SPAN_NODES, nonplanar.SPAN_WEIGHTS, nonplanar.SPAN_ORDERS,
+        nonplanar.NODES, nonplanar.WEIGHTS,
+    )  # fmt: skip
+    return out[0, 0]
+
+
+@pytest.mark.parametrize(
+    ("x", "n", "kappa", "mach"),
+    [(2.0, 1, 0.5, 0.0), (-1.5, 2, 1.0, 0.5), (0.3, 3, 0.3, 0.8), (5.0, 1, 1.5, 0.5),
+     (-4.0, 1, 2.0, 0.7), (12.0, 5, 0.05, 0.3)],
+)  # fmt: skip
+def test_in_one_plane_it_is_the_exact_strip_kernel(x, n, kappa, mach):
+    """Receiver and load in one plane, on different strips: the non-planar kernel (Landahl's
+    with the contour integrals, steady part by Biot-Savart) is Scheme I's entry
+    0.5 F_n(X) eps / lambda with F from the generator's quadrature of eq 42, to the
+    spanwise rule's 1e-6."""
+    from tablegen.kernel import kbar
+
+    lam, eps = 0.8, 0.56
+    got = _entry((x * lam, n * lam, 0.0), (0, 0, 1), (0, 0, 0), (0, 0, 1), lam, eps,
+                 kappa / lam, mach)  # fmt: skip
+    want = 0.5 * eps / lam * complex(kbar(np.array(x), np.array(n), kappa, mach))
+    assert abs(got - want) <= 2e-6 * abs(want)
+
+
+def test_a_strip_of_boxes_equals_its_boxes_one_by_one():
+    """The boxes of one strip share the contour integral of the most downstream one and
+    add segments: the same entries as each box alone (a dihedral sender, a fin receiver)."""
+    xs = np.array([0.0, 0.3, 0.7, 1.2, 3.0])
+    g = np.radians(30)
+    sn = (0.0, -np.sin(g), np.cos(g))
+    for omega_over_u in (0.05, 0.7, 3.0):
+        out = np.zeros((1, len(xs)), complex)
+        nonplanar.add_block(
+            out, np.array([0]), np.array([1.0]), np.array([0.4]), np.array([0.9]),
+            np.array([-1.0]), np.array([0.0]), np.array([0, len(xs)]), np.array([0.2]),
+            np.array([0.1]), np.array([sn[1]]), np.array([sn[2]]), xs,
+            np.full(len(xs), 0.5 / (8 * np.pi)), np.arange(len(xs)), 0.5, omega_over_u, 0.6,
+            1.0, nonplanar.SPAN_NODES, nonplanar.SPAN_WEIGHTS, nonplanar.SPAN_ORDERS,
+            nonplanar.NODES, nonplanar.WEIGHTS,
+        )  # fmt: skip
+        alone = [
+            _entry((1.0, 0.4, 0.9), (0, -1, 0), (x, 0.2, 0.1), sn, 1.0, 0.5, omega_over_u, 0.6)
+            for x in xs
+        ]
+        np.testing.assert_allclose(out[0], alone, rtol=0, atol=1e-8 * np.abs(alone).max())
+
+
+def _t_tail(chordwise=4, strips=8):
+    """A wing, a swept fin at y = 0 behind it and a tail on the fin's tip, full span."""
+    lam = 2.0 / strips
+    wing = Planform.rectangle(1.0, 2.0).grid(chordwise, strips)
+    fin = Planform.trapezoid(
+        1.0, 0.8, 4 * lam, sweep_le_deg=20, dihedral_deg=90, origin=(3.0, 0.0, 0.0)
+    ).grid(chordwise, 4, symmetry=NONE)
+    x_tip = 3.0 + np.tan(np.radians(20)) * 4 * lam
+    tail = Planform.trapezoid(0.6, 0.6, 4 * lam, origin=(x_tip, 0.0, 4 * lam)).grid(3, 4)
+    return BoxGrid.combine([wing, fin, tail]), (wing.size, fin.size, tail.size)
+
+
+def _blocks(sizes):
+    edges = np.cumsum([0, *sizes])
+    return [slice(a, b) for a, b in itertools.pairwise(edges)]
+
+
+@pytest.mark.parametrize("mach", [0.0, 0.6])
+def test_steady_t_tail_is_the_vortex_lattice(table, mach):
+    """Steady, the line loads are horseshoe vortices: panelaero's 3-D vortex lattice on the
+    same boxes, every entry (coplanar blocks by the table's closed form)."""
+    grid, _ = _t_tail()
+    got = _matrix(grid, table, mach=mach, k=0.0)
+    want = panelaero.normalwash_matrix(grid, mach=mach, k=0.0, ref_chord=1.0)
+    assert np.abs(got - want).max() <= 1e-12 * np.abs(want).max()
+
+
+@pytest.mark.parametrize(("mach", "k"), [(0.5, 0.3), (0.7, 1.0)])
+def test_t_tail_against_the_doublet_lattice(table, mach, k):
+    """Oscillatory, between surfaces: panelaero's doublet lattice (quartic fit of the
+    kernel across each line, approximate I1, I2) within 0.1 % of each block's largest
+    entry, where a surface receives from one ahead of it or beside it. Receivers upstream
+    of their loads (the wing from the fin and tail) get a hundred times less, and there
+    panelaero's approximations of I1 and I2 are the larger error: the coplanar limit in
+    test_tail_sinking_into_the_wing_plane holds those entries to the table's 1e-6."""
+    grid, sizes = _t_tail()
+    got = _matrix(grid, table, mach=mach, k=k)
+    want = panelaero.normalwash_matrix(grid, mach=mach, k=k, ref_chord=1.0)
+    wing, fin, tail = _blocks(sizes)
+    for rows, cols in [(fin, wing), (tail, wing), (tail, fin), (fin, tail)]:
+        block = np.abs(want[rows, cols]).max()
+        assert np.abs(got[rows, cols] - want[rows, cols]).max() <= 1e-3 * block
+    for cols in (fin, tail):
+        assert np.abs(got[wing, cols] - want[wing, cols]).max() <= 1e-3 * np.abs(want).max()
+
+
+def test_t_tail_loads_against_the_doublet_lattice(table):
+    """Loads of each surface in heave-like downwash within 1 % of panelaero's."""
+    grid, sizes = _t_tail(chordwise=6, strips=12)
+    w = -np.ones(grid.size) * grid.normals[:, 2]  # the wing and tail at unit incidence
+    for mach, k in [(0.5, 0.0), (0.5, 0.5)]:
+        got = np.linalg.solve(_matrix(grid, table, mach=mach, k=k), w)
+        want = np.linalg.solve(panelaero.normalwash_matrix(grid, mach=mach, k=k, ref_chord=1.0), w)
+        for part in _blocks(sizes):
+            a, b = (grid.areas[part] * got[part]).sum(), (grid.areas[part] * want[part]).sum()
+            scale = abs((grid.areas * want).sum())
+            assert abs(a - b) <= 0.01 * max(abs(b), 0.05 * scale)
+
+
+def test_tail_sinking_into_the_wing_plane(table):
+    """A tail h below the wing plane tends to the coplanar tail (the table's exact
+    strip-averaged kernel, the n = 0 wake included) as h -> 0: entries upstream (the wing
+    from the tail) to 1e-6, downstream (the tail in the wing's wake sheet, where the
+    non-planar kernel's wake singularity is subtracted in closed form) to 2e-3."""
+    wing = Planform.rectangle(1.0, 2.0).grid(4, 8)
+    nw = wing.size
+
+    def tail(h):
+        return Planform.trapezoid(0.6, 0.6, 1.0, origin=(3.0, 0.0, -h)).grid(3, 4)
+
+    coplanar = _matrix(BoxGrid.combine([wing, tail(0.0)]), table, mach=0.7, k=1.0)
+    errors = []
+    for h in (1e-2, 1e-3, 1e-4):
+        a = _matrix(BoxGrid.combine([wing, tail(h)]), table, mach=0.7, k=1.0)
+        up = np.abs(a[:nw, nw:] - coplanar[:nw, nw:]).max() / np.abs(coplanar[:nw, nw:]).max()
+        down = np.abs(a[nw:, :nw] - coplanar[nw:, :nw]).max() / np.abs(coplanar[nw:, :nw]).max()
+        errors.append((up, down))
+    assert errors[-1][0] < 1e-5 and errors[-1][1] < 2e-3
+    assert errors[0][1] > errors[1][1] > errors[2][1]
+
+
+def test_dihedral_going_to_zero_tends_to_the_flat_wing(table):
+    """A full span with dihedral G: the halves are two planes, their coupling by the
+    non-planar kernel; as G -> 0 the matrix tends to the flat wing's (one table plane)."""
+    flat = _matrix(Planform.rectangle(1.0, 2.0).grid(4, 8), table, mach=0.5, k=0.5)
+    diffs = []
+    for g in (1.0, 0.1, 0.01):
+        bent = _matrix(Planform.trapezoid(1.0, 1.0, 2.0, dihedral_deg=g).grid(4, 8), table,
+                       mach=0.5, k=0.5)  # fmt: skip
+        diffs.append(np.abs(bent - flat).max() / np.abs(flat).max())
+    assert diffs[-1] < 1e-5
+    assert diffs[0] > diffs[1] > diffs[2]
+
+
+@pytest.mark.parametrize(("k", "decay"), [(0.0, 2), (0.3, 1)])
+def test_biplane_whose_gap_grows_is_two_wings(table, k, decay):
+    """Two wings, one above the other, at M = 0.5: as the gap grows each carries the lift
+    of the wing alone. The interference falls as the gap's inverse square in steady flow
+    (the trailing vortices' downwash) and as its inverse oscillating (a compressible
+    oscillating load radiates: its pressure, and the upwash, fall as 1/r)."""
+    lower = Planform.rectangle(1.0, 2.0).grid(4, 8)
+    alone = solve(lower, table, -np.ones(lower.size), mach=0.5, k=k, ref_chord=1.0)
+    cl_alone = lift_coefficient(lower, alone)
+    errors = []
+    for gap in (8.0, 32.0, 128.0):
+        upper = Planform.trapezoid(1.0, 1.0, 2.0, origin=(0.0, 0.0, gap)).grid(4, 8)
+        grid = BoxGrid.combine([lower, upper])
+        dcp = solve(grid, table, -np.ones(grid.size), mach=0.5, k=k, ref_chord=1.0)
+        halves = (dcp[: lower.size], dcp[lower.size :])
+        error = max(abs(lift_coefficient(lower, d) - cl_alone) for d in halves)
+        errors.append(error / abs(cl_alone))
+    assert errors[0] > 5e-3  # a real interference at a gap of two spans
+    assert errors[2] < 1e-3
+    for near, far in itertools.pairwise(errors):
+        assert 0.8 * 4**decay < near / far < 1.25 * 4**decay
+
+
+def _half_and_full(table, symmetry, mach=0.5, k=0.4):
+    """The T-tail as a half grid with a symmetry plane, and the full span."""
+    half_w = Planform.rectangle(1.0, 1.5).grid(4, 6, symmetry=symmetry)
+    half_f = Planform.trapezoid(
+        1.0, 0.8, 1.0, sweep_le_deg=20, dihedral_deg=90, origin=(3.0, 0.0, 0.0)
+    ).grid(4, 4, symmetry=symmetry)
+    x_tip = 3.0 + np.tan(np.radians(20))
+    half_t = Planform.trapezoid(0.6, 0.6, 1.0, origin=(x_tip, 0.0, 1.0)).grid(
+        3, 4, symmetry=symmetry
+    )
+    half = BoxGrid.combine([half_w, half_f, half_t])
+    full = BoxGrid.combine([
+        Planform.rectangle(1.0, 1.5).grid(4, 6),
+        half_f.with_symmetry(NONE),
+        Planform.trapezoid(0.6, 0.6, 1.0, origin=(x_tip, 0.0, 1.0)).grid(3, 4),
+    ])  # fmt: skip
+    return half, full, (half_w.size, half_f.size, half_t.size)
+
+
+def _starboard(full, half):
+    """For each box of the half grid, its box on the full span (same 3-D load point and
+    normal)."""
+    index = []
+    for p, n in zip(half.load_points_3d, half.normals, strict=True):
+        hit = np.flatnonzero(
+            (np.abs(full.load_points_3d - p).max(axis=1) < 1e-12)
+            & (np.abs(full.normals - n).max(axis=1) < 1e-12)
+        )
+        assert len(hit) == 1
+        index.append(hit[0])
+    return np.array(index)
+
+
+@pytest.mark.parametrize("symmetry", [Symmetry.SYMMETRIC, Symmetry.ANTISYMMETRIC])
+def test_half_t_tail_with_a_fin_on_the_symmetry_plane_equals_the_full_span(table, symmetry):
+    """Symmetric motion (wing and tail heave): the fin carries no load and the half grid's
+    pressures are the full span's. Antisymmetric motion (a sideslip-like fin incidence and
+    rolling tail): the fin, its own mirror image, carries half its full-span load on the
+    half grid (its block doubled), and its side force, doubled as the half grid's
+    integrals are, is the full span's."""
+    half, full, (nw, nf, _nt) = _half_and_full(table, symmetry)
+    on = _starboard(full, half)
+    fin = slice(nw, nw + nf)
+    y = full.downwash_points_3d[:, 1]
+    if symmetry is Symmetry.SYMMETRIC:
+        w_full = -full.normals[:, 2]  # heave-like incidence of wing and tail
+    else:
+        w_full = -(full.normals[:, 1] + 0.3 * y * full.normals[:, 2])
+    dcp_full = solve(full, table, w_full, mach=0.5, k=0.4, ref_chord=1.0)
+    dcp_half = solve(half, table, w_full[on], mach=0.5, k=0.4, ref_chord=1.0)
+    want = dcp_full[on].copy()
+    if symmetry is Symmetry.SYMMETRIC:
+        want[fin] = 0.0
+        assert np.abs(dcp_full[on][fin]).max() < 1e-9 * np.abs(dcp_full).max()
+    else:
+        want[fin] *= 0.5
+    np.testing.assert_allclose(dcp_half, want, rtol=0, atol=1e-9 * np.abs(want).max())
+    if symmetry is Symmetry.ANTISYMMETRIC:
+        cy_full = side_force_coefficient(full, dcp_full, ref_area=1.0)
+        cy_half = side_force_coefficient(half, dcp_half, ref_area=1.0)
+        assert abs(cy_half - cy_full) <= 1e-9 * abs(cy_full)
+
+
+def test_fin_side_force_against_the_doublet_lattice(table):
+    """A fin at unit sideslip-like incidence (antisymmetric), with wing and tail: its side
+    force within 1 % of panelaero's, steady and oscillatory."""
+    _, full, _ = _half_and_full(table, Symmetry.ANTISYMMETRIC)
+    w = -full.normals[:, 1]
+    for mach, k in [(0.0, 0.0), (0.5, 0.4)]:
+        got = solve(full, table, w, mach=mach, k=k, ref_chord=1.0)
+        want = np.linalg.solve(panelaero.normalwash_matrix(full, mach=mach, k=k, ref_chord=1.0), w)
+        cy, cy_ref = (side_force_coefficient(full, d, ref_area=1.0) for d in (got, want))
+        assert abs(cy - cy_ref) <= 0.01 * abs(cy_ref)

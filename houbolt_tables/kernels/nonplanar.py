@@ -36,6 +36,7 @@ import numpy as np
 
 _PANEL = 8
 NODES, WEIGHTS = np.polynomial.legendre.leggauss(_PANEL)
+_NODES2, _WEIGHTS2 = np.polynomial.legendre.leggauss(2)
 _NODES4, _WEIGHTS4 = np.polynomial.legendre.leggauss(4)
 _SPAN_ORDERS = (2, 3, 4, 6, 8, 12, 16, 24)
 # Spanwise rules, padded into one array: row r holds the nodes of _SPAN_ORDERS[r].
@@ -122,16 +123,19 @@ def segment_integrals(ua, ub, k, nodes, weights):
     tb = math.asinh(ub)
     reach = max((tb - ta) / 0.75, k * (ub - ua) / 2.0)
     panels = max(1, math.ceil(reach))
-    # Short panels take the 4-point rule: its error there is below 1e-11.
-    few = reach < 0.4
+    # Short panels take the 2- or 4-point rule: their errors there are below 1e-9 and
+    # 1e-11 of the segment.
+    rule = 2 if reach < 0.1 else 4 if reach < 0.4 else 8
     step = (tb - ta) / panels
     i0 = 0j
     j0 = 0j
     for p in range(panels):
         mid = ta + (p + 0.5) * step
         rad = 0.5 * step
-        for q in range(4 if few else nodes.size):
-            if few:
+        for q in range(rule):
+            if rule == 2:
+                node, weight = _NODES2[q], _WEIGHTS2[q]
+            elif rule == 4:
                 node, weight = _NODES4[q], _WEIGHTS4[q]
             else:
                 node, weight = nodes[q], weights[q]
@@ -151,9 +155,10 @@ def _g(u, c):
 
 
 @numba.njit(cache=True, inline="always")
-def _increment(i0, j0, u1, k1, x0, r1, big_r, mach, beta2, t1, t2, omega_over_u):
+def _increment(i0, j0, u1, k1, r1, big_r, mach, beta2, t1, t2, phase):
     """K(k) - K(0) of Landahl's kernel from its I0, J0 (the steady part is the
-    horseshoe's): ``e^{-i w x0/U} (K1 T1 + K2 T2 / r1^2) / r1^2``."""
+    horseshoe's): ``e^{-i w x0/U} (K1 T1 + K2 T2 / r1^2) / r1^2``, ``phase`` the
+    exponential."""
     c = math.sqrt(1.0 + u1 * u1)
     g = _g(u1, c)
     ph = -k1 * u1
@@ -173,8 +178,6 @@ def _increment(i0, j0, u1, k1, x0, r1, big_r, mach, beta2, t1, t2, omega_over_u)
         - u1 / c**3
         + mr * ((1.0 + u1 * u1) * beta2 * (r1 / big_r) ** 2 + 2.0 + mr * u1) / c**3
     )
-    wp = -omega_over_u * x0
-    phase = complex(math.cos(wp), math.sin(wp))
     r2 = r1 * r1
     return (phase * (k1_ * t1 + k2_ * t2 / r2) - (k1_0 * t1 + k2_0 * t2 / r2)) / r2
 
@@ -329,12 +332,11 @@ def add_block(
                         i0 += di
                         j0 += dj
                     u_prev = u1
-                    dk = _increment(
-                        i0, j0, u1, k1, x0, r1, big_r, mach, beta2, t1, t2, omega_over_u
-                    )
+                    wp = -omega_over_u * x0
+                    phase = complex(math.cos(wp), math.sin(wp))
+                    dk = _increment(i0, j0, u1, k1, r1, big_r, mach, beta2, t1, t2, phase)
                     if x0 > 0.0:
-                        wp = -omega_over_u * x0
-                        dk -= (complex(math.cos(wp), math.sin(wp)) - 1.0) * wake
+                        dk -= (phase - 1.0) * wake
                     out[i, box_col[j]] += sign * LANDAHL_SIGN * box_coeff[j] * wq * dk
             for j in range(first, last):
                 x0 = px - box_x[j]

@@ -26,6 +26,8 @@ same on any machine:
   boxes in 1 s);
 * sweep: Q of 10 modes at 20 k on 1,600 boxes, and per k the matrix, its LU
   factorization and the solves (the lookups should cost less than the LU);
+* non-planar: a wing with a T-tail, 1,600 boxes in three planes, against panelaero on
+  the same boxes (target 20 times faster), and its half model;
 * build: ``TableSpec.ci()`` with 2 workers, and with ``--full`` the default
   table with all cores (baseline: the serial time, estimated from twelve
   chunks drawn over the table; the build adds the final error check).
@@ -314,6 +316,50 @@ def _assembly(table, panelaero_up_to: int) -> dict:
     return out
 
 
+def _t_tail(symmetry):
+    """1,600 boxes: a tapered swept wing (20 x 30 a half), a swept fin at y = 0 behind it
+    (10 x 16) and a tail on the fin's tip (8 x 15 a half), strips 0.1 wide; the full span
+    (``symmetry`` NONE) or the half with its symmetry plane (the fin on it)."""
+    from houbolt_tables import BoxGrid, Planform, Symmetry
+
+    half = symmetry is not Symmetry.NONE
+    wing = Planform.trapezoid(1.5, 0.8, 3.0, sweep_le_deg=25.0)
+    fin = Planform.trapezoid(1.2, 0.8, 1.6, sweep_le_deg=35.0, dihedral_deg=90.0,
+                             origin=(5.0, 0.0, 0.0))  # fmt: skip
+    x_tip = 5.0 + np.tan(np.radians(35.0)) * 1.6
+    tail = Planform.trapezoid(0.8, 0.5, 1.5, sweep_le_deg=30.0, origin=(x_tip, 0.0, 1.6))
+    kind = {"symmetry": symmetry} if half else {}
+    return BoxGrid.combine([
+        wing.grid(20, 30, **kind), fin.grid(10, 16, symmetry=symmetry), tail.grid(8, 15, **kind)
+    ])  # fmt: skip
+
+
+def _nonplanar(table) -> dict:
+    """A wing with a T-tail, 1,600 boxes in three planes, at M = 0.5, k = 0.5 (issue 13):
+    our matrix (best of two; its coplanar blocks by the table, the pairs of planes by the
+    non-planar kernel) against panelaero's VLM + quartic DLM on the same full-span boxes
+    (target: 20 times faster), and the half model with its symmetry plane."""
+    from houbolt_tables import Symmetry, normalwash_matrix
+    from houbolt_tables.interop import panelaero
+
+    out: dict = {"mach": 0.5, "k": 0.5}
+    for name, symmetry in (("full_span", Symmetry.NONE), ("half", Symmetry.SYMMETRIC)):
+        grid = _t_tail(symmetry)
+
+        def ours(grid=grid):
+            return normalwash_matrix(grid, table, mach=0.5, k=0.5, ref_chord=1.0)
+
+        ours()  # the kernel's compiled code loaded from numba's cache
+        out[name] = {"boxes": grid.size, "seconds": min(_timed(ours)[0] for _ in range(2))}
+    full = _t_tail(Symmetry.NONE)
+    out["full_span"]["panelaero_seconds"] = _timed(
+        panelaero.normalwash_matrix, full, mach=0.5, k=0.5, ref_chord=1.0
+    )[0]
+    out["full_span"]["ratio"] = out["full_span"]["panelaero_seconds"] / out["full_span"]["seconds"]
+    out["targets"] = {"full_span_ratio_1600": 20}
+    return out
+
+
 def _build(spec: TableSpec, folder: Path, jobs: int) -> tuple[dict, Path]:
     chunks = spec.chunks()
     rng = np.random.default_rng(0)  # a fixed sample over every n and kappa block
@@ -359,6 +405,7 @@ def main() -> None:
             # panelaero's DLM at 6,400 boxes needs more than this machine's 24 GiB.
             results["assembly"] = _assembly(table, 3600 if args.full else 1600)
             results["sweep"] = _sweep(table)
+            results["nonplanar"] = _nonplanar(table)
     Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
     print(json.dumps(results, indent=2))
 

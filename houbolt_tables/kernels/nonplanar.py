@@ -113,17 +113,16 @@ def tail_integrals(u1, k, nodes, weights):
 
 
 @numba.njit(cache=True)
-def segment_integrals(ua, ub, k, nodes, weights):
-    """(int g e^{-iku} du, int u g e^{-iku} du) over [ua, ub], g = 1 - u/sqrt(1+u^2).
+def segment_integrals(ta, tb, ua, ub, k, nodes, weights):
+    """(int g e^{-iku} du, int u g e^{-iku} du) over [ua, ub], g = 1 - u/sqrt(1+u^2),
+    with ta, tb = asinh(ua), asinh(ub).
 
     In tau = asinh(u) the integrands are e^{-tau} e^{-ik sinh tau} (times sinh tau), smooth
     and slowly varying: Gauss panels of at most 0.75 in tau and 2 radians of phase.
     """
-    ta = math.asinh(ua)
-    tb = math.asinh(ub)
     reach = max((tb - ta) / 0.75, k * (ub - ua) / 2.0)
     panels = max(1, math.ceil(reach))
-    # Short panels take the 2- or 4-point rule: their errors there are below 1e-9 and
+    # Short panels take the 2- or 4-point rule: their errors there are below 1e-8 and
     # 1e-11 of the segment.
     rule = 2 if reach < 0.1 else 4 if reach < 0.4 else 8
     step = (tb - ta) / panels
@@ -139,10 +138,9 @@ def segment_integrals(ua, ub, k, nodes, weights):
                 node, weight = _NODES4[q], _WEIGHTS4[q]
             else:
                 node, weight = nodes[q], weights[q]
-            t = mid + rad * node
-            u = math.sinh(t)
-            e = math.exp(-t) * rad * weight
-            z = e * complex(math.cos(k * u), -math.sin(k * u))
+            grow = math.exp(mid + rad * node)
+            u = 0.5 * (grow - 1.0 / grow)
+            z = (rad * weight / grow) * complex(math.cos(k * u), -math.sin(k * u))
             i0 += z
             j0 += u * z
     return i0, j0
@@ -282,10 +280,25 @@ def add_block(
             nsy, nsz = strip_ny[s], strip_nz[s]
             # The span direction: n = (0, -sin G, cos G) and e = (0, cos G, sin G).
             ey, ez = nsz, -nsy
-            # Steady part: exact horseshoes.
+            # Steady part: the horseshoes by Biot-Savart (x / beta): the ends a, b of the
+            # bound leg are those of the line, the trailing legs run from them along x.
+            ray, raz = py - (qy - half * ey), pz - (qz - half * ez)
+            rby, rbz = py - (qy + half * ey), pz - (qz + half * ez)
+            ha2 = ray * ray + raz * raz
+            hb2 = rby * rby + rbz * rbz
+            leg_a = (nrz * ray - nry * raz) / ha2
+            leg_b = (nrz * rby - nry * rbz) / hb2
+            cross0 = ray * rbz - raz * rby
+            turn = nry * (raz - rbz) + nrz * (rby - ray)
+            length = 2.0 * half
             for j in range(first, last):
-                hs = horseshoe(px, py, pz, 0.0, nry, nrz, box_x[j], qy, qz, nsy, nsz, half, beta)
-                out[i, box_col[j]] += sign * box_coeff[j] * hs
+                dx = (px - box_x[j]) / beta
+                na = math.sqrt(dx * dx + ha2)
+                nb = math.sqrt(dx * dx + hb2)
+                bound = length * (ey * (ray / na - rby / nb) + ez * (raz / na - rbz / nb))
+                bound *= dx * turn / (cross0 * cross0 + dx * dx * length * length)
+                steady = bound + (1.0 + dx / nb) * leg_b - (1.0 + dx / na) * leg_a
+                out[i, box_col[j]] += sign * box_coeff[j] * steady
             if omega_over_u == 0.0:
                 continue
             # Distance in the spanwise plane from the receiver to the line.
@@ -321,17 +334,20 @@ def add_block(
                 i0 = 0j
                 j0 = 0j
                 u_prev = 0.0
+                t_prev = 0.0
                 for j in range(last - 1, first - 1, -1):
                     x0 = px - box_x[j]
                     big_r = math.sqrt(x0 * x0 + beta2 * r2)
                     u1 = (mach * big_r - x0) / (beta2 * r1)
+                    t1_ = math.asinh(u1)
                     if j == last - 1:
                         i0, j0 = tail_integrals(u1, k1, nodes, weights)
                     else:
-                        di, dj = segment_integrals(u1, u_prev, k1, nodes, weights)
+                        di, dj = segment_integrals(t1_, t_prev, u1, u_prev, k1, nodes, weights)
                         i0 += di
                         j0 += dj
                     u_prev = u1
+                    t_prev = t1_
                     wp = -omega_over_u * x0
                     phase = complex(math.cos(wp), math.sin(wp))
                     dk = _increment(i0, j0, u1, k1, r1, big_r, mach, beta2, t1, t2, phase)

@@ -284,3 +284,42 @@ def test_fin_side_force_against_the_doublet_lattice(table):
         want = np.linalg.solve(panelaero.normalwash_matrix(full, mach=mach, k=k, ref_chord=1.0), w)
         cy, cy_ref = (side_force_coefficient(full, d, ref_area=1.0) for d in (got, want))
         assert abs(cy - cy_ref) <= 0.01 * abs(cy_ref)
+
+
+def test_t_tail_generalized_forces_against_the_doublet_lattice(table):
+    """Q of rigid heave, pitch and roll on the T-tail (deflections along each box's normal:
+    the fin moves sideways in roll only) within 1 % of max |Q| of panelaero's matrix with
+    the same modes."""
+    from houbolt_tables import generalized_aero_forces, rigid_modes
+
+    grid, _ = _t_tail(chordwise=6, strips=12)
+    modes = rigid_modes(grid, 0.5, ("heave", "pitch", "roll"))
+    assert np.abs(modes.load_z[grid.surface == 1, :2]).max() == 0.0  # the fin: no heave, pitch
+    for mach, k in [(0.5, 0.1), (0.5, 0.5)]:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)
+            got = generalized_aero_forces(modes, table, mach=mach, k=k, ref_chord=1.0)
+        a = panelaero.normalwash_matrix(grid, mach=mach, k=k, ref_chord=1.0)
+        dcp = np.linalg.solve(a, modes.downwash(k, 1.0))
+        want = (modes.load_z * grid.areas[:, None]).T @ dcp
+        assert np.abs(got - want).max() <= 0.01 * np.abs(want).max()
+
+
+def test_a_vertical_gust_does_not_reach_a_fin(table):
+    """The gust's upwash along each box's normal: a fin's normal is horizontal, a wing
+    with dihedral G sees cos G of it."""
+    from houbolt_tables.aeroelastic.gust import gust_column
+
+    grid, (nw, nf, _) = _t_tail()
+    w = gust_column(grid, 0.3, 1.0, 0.0)
+    assert np.abs(w[nw : nw + nf]).max() == 0.0
+    bent = Planform.trapezoid(1.0, 1.0, 2.0, dihedral_deg=30.0).grid(2, 2)
+    np.testing.assert_allclose(np.abs(gust_column(bent, 0.0, 1.0, 0.0)), np.cos(np.radians(30)))
+
+
+def test_splines_refuse_surfaces_out_of_the_plane():
+    from houbolt_tables import surface_spline
+
+    grid, _ = _t_tail()
+    with pytest.raises(ValueError, match="out of the \\(x, y\\) plane"):
+        surface_spline([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], [0.0, 0.1, 0.2], grid)

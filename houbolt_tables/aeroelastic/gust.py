@@ -136,9 +136,10 @@ def gust_forces(
 
 
 def gust_column(grid: BoxGrid, k: float, ref_chord: float, x_ref: float) -> NDArray[np.complex128]:
-    """``w/U`` of the unit gust angle at the downwash points (eq 71), shape (N,)."""
+    """``w/U`` of the unit gust angle at the downwash points (eq 71), shape (N,): the
+    vertical gust's component along each box's normal (none on a fin)."""
     x = grid.downwash_points[:, 0]
-    return -np.exp(-2j * k * (x - x_ref) / ref_chord)
+    return -grid.normals[:, 2] * np.exp(-2j * k * (x - x_ref) / ref_chord)
 
 
 def gust_frequency_limit(

@@ -358,10 +358,11 @@ def _check_grid(grid: object) -> None:
             "grid is two-dimensional (an airfoil, infinite span): a spline needs a span; "
             "give the section's modes with houbolt_tables.rigid_modes or Modes.from_function"
         )
-    if grid.load_points.shape[1] != 2:
+    if not all(frame.horizontal for frame in grid.frames):
         raise ValueError(
-            f"grid points have {grid.load_points.shape[1]} coordinates: the splines work "
-            "in the (x, y) plane of a planar grid"
+            "the grid has surfaces out of the (x, y) plane (dihedral or fins): the splines "
+            "interpolate deflections in that plane; spline each horizontal surface on a grid "
+            "of its own, or give the modes with Modes.from_displacement or Modes.from_values"
         )
 
 

@@ -140,6 +140,22 @@ def test_t_tail_against_the_doublet_lattice(table, mach, k):
         assert np.abs(got[wing, cols] - want[wing, cols]).max() <= 1e-3 * np.abs(want).max()
 
 
+@pytest.mark.parametrize(("mach", "k"), [(0.5, 0.3), (0.8, 1.0)])
+def test_tail_below_the_wing_against_the_doublet_lattice(table, mach, k):
+    """A tail 0.5 chord below the wing plane, 3 chords behind (as the BAH example's):
+    the tail's entries from the wing within 3e-4 of their block's largest in panelaero's
+    doublet lattice (the issue asks 1e-3), the wing's from the tail within 1e-3 of the
+    matrix's largest."""
+    wing = Planform.trapezoid(1.0, 0.6, 2.0, sweep_le_deg=15.0).grid(4, 8)
+    tail = Planform.trapezoid(0.6, 0.4, 1.0, origin=(3.0, 0.0, -0.5)).grid(3, 4)
+    grid = BoxGrid.combine([wing, tail])
+    got = _matrix(grid, table, mach=mach, k=k)
+    want = panelaero.normalwash_matrix(grid, mach=mach, k=k, ref_chord=1.0)
+    w, t = _blocks((wing.size, tail.size))
+    assert np.abs(got[t, w] - want[t, w]).max() <= 3e-4 * np.abs(want[t, w]).max()
+    assert np.abs(got[w, t] - want[w, t]).max() <= 1e-3 * np.abs(want).max()
+
+
 def test_t_tail_loads_against_the_doublet_lattice(table):
     """Loads of each surface in heave-like downwash within 1 % of panelaero's."""
     grid, sizes = _t_tail(chordwise=6, strips=12)

@@ -172,8 +172,9 @@ def test_t_tail_loads_against_the_doublet_lattice(table):
 def test_tail_sinking_into_the_wing_plane(table):
     """A tail h below the wing plane tends to the coplanar tail (the table's exact
     strip-averaged kernel, the n = 0 wake included) as h -> 0: entries upstream (the wing
-    from the tail) to 1e-6, downstream (the tail in the wing's wake sheet, where the
-    non-planar kernel's wake singularity is subtracted in closed form) to 2e-3."""
+    from the tail) to 1e-5, downstream (the tail in the wing's wake sheet, where the
+    non-planar kernel's wake singularity is subtracted in closed form and the rest
+    integrated on panels graded to the foot point) in proportion to h."""
     wing = Planform.rectangle(1.0, 2.0).grid(4, 8)
     nw = wing.size
 
@@ -182,13 +183,14 @@ def test_tail_sinking_into_the_wing_plane(table):
 
     coplanar = _matrix(BoxGrid.combine([wing, tail(0.0)]), table, mach=0.7, k=1.0)
     errors = []
-    for h in (1e-2, 1e-3, 1e-4):
+    for h in (1e-3, 1e-4, 1e-5):
         a = _matrix(BoxGrid.combine([wing, tail(h)]), table, mach=0.7, k=1.0)
         up = np.abs(a[:nw, nw:] - coplanar[:nw, nw:]).max() / np.abs(coplanar[:nw, nw:]).max()
         down = np.abs(a[nw:, :nw] - coplanar[nw:, :nw]).max() / np.abs(coplanar[nw:, :nw]).max()
         errors.append((up, down))
-    assert errors[-1][0] < 1e-5 and errors[-1][1] < 2e-3
-    assert errors[0][1] > errors[1][1] > errors[2][1]
+    assert errors[-1][0] < 1e-5 and errors[-1][1] < 2e-5
+    for near, far in itertools.pairwise(errors):
+        assert 7 < near[1] / far[1] < 14
 
 
 def test_dihedral_going_to_zero_tends_to_the_flat_wing(table):

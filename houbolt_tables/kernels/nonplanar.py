@@ -38,7 +38,7 @@ _PANEL = 8
 NODES, WEIGHTS = np.polynomial.legendre.leggauss(_PANEL)
 _NODES2, _WEIGHTS2 = np.polynomial.legendre.leggauss(2)
 _NODES4, _WEIGHTS4 = np.polynomial.legendre.leggauss(4)
-_SPAN_ORDERS = (2, 3, 4, 6, 8, 12, 16, 24)
+_SPAN_ORDERS = (2, 3, 4, 6, 8, 12)
 # Spanwise rules, padded into one array: row r holds the nodes of _SPAN_ORDERS[r].
 SPAN_NODES = np.zeros((len(_SPAN_ORDERS), max(_SPAN_ORDERS)))
 SPAN_WEIGHTS = np.zeros_like(SPAN_NODES)
@@ -232,8 +232,9 @@ def horseshoe(px, py, pz, nrx, nry, nrz, qx, qy, qz, nsy, nsz, half, beta):
 @numba.njit(cache=True, inline="always")
 def _span_order(distance, half):
     """Row of the spanwise Gauss rule for a receiver ``distance`` from a line of
-    half-width ``half`` (in the spanwise plane): the increment is smooth on the scale of
-    the distance, so the rule grows as the receiver nears the line."""
+    half-width ``half`` (in the spanwise plane), at least a fifth of the half-width
+    away: the increment is smooth on the scale of the distance, so the rule grows as the
+    receiver nears the line."""
     ratio = distance / half
     if ratio > 6.0:
         return 0
@@ -245,11 +246,45 @@ def _span_order(distance, half):
         return 3
     if ratio > 0.4:
         return 4
-    if ratio > 0.2:
-        return 5
-    if ratio > 0.1:
-        return 6
-    return 7
+    return 5
+
+
+@numba.njit(cache=True)
+def span_rule(foot, distance, half, span_nodes, span_weights, span_orders, nodes, weights, t, w):
+    """Nodes ``t`` and weights ``w`` along the line (t in [-half, half]) for a receiver
+    ``distance`` from it, nearest at ``t = foot``; returns their count.
+
+    Beyond a fifth of the half-width, one Gauss rule of 2 to 12 nodes. Nearer, what is
+    left of the kernel after the wake's doublet line is taken out still varies on the
+    scale of the distance near the foot (logarithmically): 8-point panels growing by 4
+    from the foot point outwards, as many as it takes (up to 16 a side: a distance down
+    to 1e-9 of the width).
+    """
+    if distance > 0.2 * half:
+        row = _span_order(distance, half)
+        for q in range(span_orders[row]):
+            t[q] = half * span_nodes[row, q]
+            w[q] = half * span_weights[row, q]
+        return span_orders[row]
+    count = 0
+    for side in (-1.0, 1.0):
+        end = side * half
+        a = foot
+        step = max(distance, 1e-9 * half)
+        panels = 0
+        while (end - a) * side > 0.0 and panels < 16:
+            b = a + side * step
+            if (end - b) * side < 0.0 or panels == 15:
+                b = end
+            mid, rad = 0.5 * (a + b), 0.5 * (b - a)
+            for q in range(nodes.size):
+                t[count] = mid + rad * nodes[q]
+                w[count] = abs(rad) * weights[q]
+                count += 1
+            a = b
+            step *= 4.0
+            panels += 1
+    return count
 
 
 @numba.njit(cache=True, parallel=True)
@@ -272,6 +307,8 @@ def add_block(
     n_strips = strip_first.size - 1
     for ii in numba.prange(rows.size):
         i = rows[ii]
+        t_nodes = np.empty(32 * nodes.size)
+        t_weights = np.empty(32 * nodes.size)
         px, py, pz = rx[ii], ry[ii], rz[ii]
         nry, nrz = rny[ii], rnz[ii]
         for s in range(n_strips):
@@ -306,8 +343,10 @@ def add_block(
             along = dy * ey + dz * ez
             clamped = min(max(along, -half), half)
             dist = math.hypot(dy - clamped * ey, dz - clamped * ez)
-            row = _span_order(dist, half)
-            order = span_orders[row]
+            order = span_rule(
+                clamped, dist, half, span_nodes, span_weights, span_orders, nodes, weights,
+                t_nodes, t_weights,
+            )  # fmt: skip
             # Behind the load the kernel holds the wake's 2-D doublet line,
             # (e^{-i w x0/U} - 1) W with W = -2 (T1 r1^2 - 2 T2) / r1^4, singular on the
             # scale of the receiver's distance from the wake sheet: it is subtracted at the
@@ -322,8 +361,8 @@ def add_block(
             )
             t1 = nry * nsy + nrz * nsz
             for q in range(order):
-                t = half * span_nodes[row, q]
-                wq = half * span_weights[row, q]
+                t = t_nodes[q]
+                wq = t_weights[q]
                 y0 = py - (qy + t * ey)
                 z0 = pz - (qz + t * ez)
                 r2 = y0 * y0 + z0 * z0

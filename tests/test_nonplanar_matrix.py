@@ -10,6 +10,7 @@ import warnings
 
 import numpy as np
 import pytest
+from references import nonplanar as nonplanar_reference
 
 from houbolt_tables import (
     BoxGrid,
@@ -341,3 +342,35 @@ def test_splines_refuse_surfaces_out_of_the_plane():
     grid, _ = _t_tail()
     with pytest.raises(ValueError, match="out of the \\(x, y\\) plane"):
         surface_spline([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]], [0.0, 0.1, 0.2], grid)
+
+
+def test_rudder_on_the_fin_against_the_doublet_lattice(table):
+    """A rudder (the fin's aft quarter, control_mode(surface=1)) turns the fin's trailing
+    edge to starboard: only fin boxes move, and its side force and hinge moment (its Q
+    on itself) are within 1 % of panelaero's matrix with the same mode."""
+    from houbolt_tables import control_mode
+
+    grid, _ = _t_tail()
+    rudder = control_mode(grid, hinge=0.75, surface=1, name="rudder")
+    moving = np.flatnonzero(rudder.load_z[:, 0])
+    assert set(grid.surface[moving]) == {1} and len(moving) == 4  # 4 strips, 1 box each
+    for k in (0.0, 0.4):
+        w = rudder.downwash(k, 1.0)[:, 0]
+        got = solve(grid, table, w, mach=0.5, k=k, ref_chord=1.0)
+        want = np.linalg.solve(panelaero.normalwash_matrix(grid, mach=0.5, k=k, ref_chord=1.0), w)
+        for weights in (grid.areas * grid.normals[:, 1], grid.areas * rudder.load_z[:, 0]):
+            assert abs(weights @ (got - want)) <= 0.01 * abs(weights @ want)
+    with pytest.raises(ValueError, match="surface = 3"):
+        control_mode(grid, hinge=0.75, surface=3)
+
+
+@pytest.mark.parametrize("case", nonplanar_reference.cases(), ids=nonplanar_reference.label)
+def test_against_the_independent_reference(case):
+    """Every stored case of tests/data/nonplanar_reference.json (mpmath, 30 digits, from the
+    pressure field of an oscillating point force integrated along the streamline: no
+    Landahl kernel): T-tail junctions, a tail below the wing, dihedral across the root,
+    biplanes, near-coplanar receivers 1e-3 strip widths above the wake sheet, far pairs at
+    kappa times distance up to 40, strip widths 0.1 to 2.5: within 1e-5 relative."""
+    got = _entry(case.r, case.n_r, case.q, case.n_s, case.lam, case.eps, case.omega_over_u,
+                 case.mach)  # fmt: skip
+    assert abs(got - case.a) <= 1e-5 * abs(case.a)

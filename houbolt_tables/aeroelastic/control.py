@@ -80,9 +80,11 @@ def control_mode(
     span: tuple[float, float] | None = None,
     name: str = "flap",
     symmetry: Symmetry | int | None = None,
+    surface: int | None = None,
 ) -> Modes:
     """The mode of a control surface deflected by 1 rad, trailing edge down (module
-    docstring): ``Z = -(x - x_h(y))`` aft of the hinge line, 0 ahead.
+    docstring): ``Z = -(x - x_h(y))`` aft of the hinge line, 0 ahead (along each box's
+    normal: a rudder on a fin turns its trailing edge to starboard).
 
     Parameters
     ----------
@@ -95,7 +97,9 @@ def control_mode(
     span : (float, float), optional
         ``(y0, y1)``: only the strips whose centres lie in ``[y0, y1]`` are deflected
         (each strip wholly or not at all). Within the grid's span; on a full-span grid
-        ``y0`` may be negative. None: every strip. Not for a two-dimensional grid.
+        ``y0`` may be negative. None: every strip. Not for a two-dimensional grid. On a
+        surface out of the (x, y) plane the strips' own span coordinate (eta, the
+        distance from the surface's root along its span) stands for y.
     name : str
         The mode's name.
     symmetry : Symmetry, optional
@@ -106,6 +110,10 @@ def control_mode(
         those of the port side alike or opposite (the port aileron trailing edge up);
         the mode holds every box, and its symmetry is ``NONE``. On a two-dimensional
         grid only None or ``NONE``.
+    surface : int, optional
+        On a grid of several surfaces in different planes (``grid.frames``), the index of
+        the frame whose boxes carry the control (the fin's, for a rudder); None: every
+        surface.
 
     Returns
     -------
@@ -127,6 +135,15 @@ def control_mode(
     y = grid.load_points[:, 1]
     sign = np.where(y < 0, float(mirror), 1.0) if mirror else np.ones(grid.size)
     selected = _selected(grid, span, np.abs(y) if mirror else y)
+    if surface is not None:
+        if isinstance(surface, bool) or not isinstance(surface, int | np.integer):
+            raise ValueError(f"surface must be a frame index (an int) or None, got {surface!r}")
+        if not 0 <= surface < len(grid.frames):
+            raise ValueError(
+                f"surface = {surface}: the grid has {len(grid.frames)} frame(s) "
+                f"(grid.frames), so it must be within 0 .. {len(grid.frames) - 1}"
+            )
+        selected &= grid.surface == surface
     lead = grid.load_points[:, 0] - 0.25 * grid.chords
     trail = lead + grid.chords
     turn, x_hinge = np.zeros(grid.size), np.zeros(grid.size)  # turn: +-1 deflected, 0 still
@@ -416,11 +433,12 @@ def _selected(
 
 def _sections(grid: BoxGrid, lead: NDArray, trail: NDArray) -> list[NDArray[np.intp]]:
     """Boxes of each chordwise section (one surface of one strip), leading edge first:
-    a strip's boxes in x order, split where one box's trailing edge is not the next's
-    leading edge (another surface of a combined grid)."""
+    a strip's boxes (of one frame) in x order, split where one box's trailing edge is
+    not the next's leading edge (another surface of a combined grid)."""
     sections = []
-    for s in np.unique(grid.strip):
-        boxes = np.flatnonzero(grid.strip == s)
+    strips = np.unique(np.column_stack([grid.surface, grid.strip]), axis=0)
+    for f, s in strips:
+        boxes = np.flatnonzero((grid.surface == f) & (grid.strip == s))
         boxes = boxes[np.argsort(lead[boxes], kind="stable")]
         gap = np.abs(lead[boxes[1:]] - trail[boxes[:-1]]) > _EDGE_TOLERANCE * (
             trail[boxes].max() - lead[boxes].min()

@@ -236,41 +236,53 @@ def _span_order(distance, half):
     away: the increment is smooth on the scale of the distance, so the rule grows as the
     receiver nears the line."""
     ratio = distance / half
-    if ratio > 6.0:
+    if ratio > 10.0:
         return 0
-    if ratio > 3.0:
+    if ratio > 5.0:
         return 1
-    if ratio > 1.5:
+    if ratio > 2.5:
         return 2
-    if ratio > 0.8:
+    if ratio > 1.2:
         return 3
-    if ratio > 0.4:
+    if ratio > 0.6:
         return 4
     return 5
 
 
 @numba.njit(cache=True)
-def span_rule(foot, distance, half, span_nodes, span_weights, span_orders, nodes, weights, t, w):
+def span_rule(
+    foot, distance, half, rate, span_nodes, span_weights, span_orders, nodes, weights, t, w
+):
     """Nodes ``t`` and weights ``w`` along the line (t in [-half, half]) for a receiver
-    ``distance`` from it, nearest at ``t = foot``; returns their count.
+    ``distance`` from it, nearest at ``t = foot``, where the kernel's phase turns at most
+    ``rate`` radians per unit length; returns their count.
 
-    Beyond a fifth of the half-width, one Gauss rule of 2 to 12 nodes. Nearer, what is
-    left of the kernel after the wake's doublet line is taken out still varies on the
-    scale of the distance near the foot (logarithmically): 8-point panels growing by 4
-    from the foot point outwards, as many as it takes (up to 16 a side: a distance down
-    to 1e-9 of the width).
+    Beyond a fifth of the half-width, one Gauss rule of 2 to 12 nodes, the larger of what
+    the distance and what the phase across the line ask for (beyond 8 radians: 8-point
+    panels of at most 4 radians). Nearer, what is left of the kernel after the wake's
+    doublet line is taken out still varies on the scale of the distance near the foot
+    (logarithmically): 8-point panels growing by 4 from the foot point outwards, and no
+    longer than 4 radians, up to 16 a side (a distance down to 1e-9 of the width).
     """
-    if distance > 0.2 * half:
+    turn = 2.0 * half * rate
+    longest = 4.0 / max(rate, 1e-300)
+    if distance > 0.2 * half and turn <= 8.0:
         row = _span_order(distance, half)
+        for r, limit in enumerate((0.5, 1.0, 2.0, 4.0, 6.0)):
+            if turn > limit:
+                row = max(row, r + 1)
         for q in range(span_orders[row]):
             t[q] = half * span_nodes[row, q]
             w[q] = half * span_weights[row, q]
         return span_orders[row]
     count = 0
+    if distance > 0.2 * half:
+        foot = -half  # no point of the line is near: equal panels from one end
+        distance = 2.0 * half
     for side in (-1.0, 1.0):
         end = side * half
         a = foot
-        step = max(distance, 1e-9 * half)
+        step = min(max(distance, 1e-9 * half), longest)
         panels = 0
         while (end - a) * side > 0.0 and panels < 16:
             b = a + side * step
@@ -282,7 +294,7 @@ def span_rule(foot, distance, half, span_nodes, span_weights, span_orders, nodes
                 w[count] = abs(rad) * weights[q]
                 count += 1
             a = b
-            step *= 4.0
+            step = min(4.0 * step, longest)
             panels += 1
     return count
 
@@ -305,6 +317,9 @@ def add_block(
     beta2 = 1.0 - mach * mach
     beta = math.sqrt(beta2)
     n_strips = strip_first.size - 1
+    # The fastest the kernel's phase turns along a line: the upstream acoustic wave,
+    # omega / (U (1 - M)) per unit length.
+    rate = omega_over_u / (1.0 - mach)
     for ii in numba.prange(rows.size):
         i = rows[ii]
         t_nodes = np.empty(32 * nodes.size)
@@ -344,8 +359,8 @@ def add_block(
             clamped = min(max(along, -half), half)
             dist = math.hypot(dy - clamped * ey, dz - clamped * ez)
             order = span_rule(
-                clamped, dist, half, span_nodes, span_weights, span_orders, nodes, weights,
-                t_nodes, t_weights,
+                clamped, dist, half, rate, span_nodes, span_weights, span_orders, nodes,
+                weights, t_nodes, t_weights,
             )  # fmt: skip
             # Behind the load the kernel holds the wake's 2-D doublet line,
             # (e^{-i w x0/U} - 1) W with W = -2 (T1 r1^2 - 2 T2) / r1^4, singular on the

@@ -5,6 +5,9 @@
   double precision (scipy tanh-sinh quadrature);
 - :mod:`references.possio`: lift and moment of the oscillating airfoil in 2-D subsonic
   flow, a Galerkin solution of Possio's equation, and Theodorsen's closed form;
+- :mod:`references.nonplanar`: influence coefficients between boxes in any planes, from
+  the pressure field of an oscillating point force integrated along the streamline
+  (mpmath, ``tests/_precompute/nonplanar_mpmath.py``; not Landahl's kernel);
 - :mod:`references.compare`: reading the stored reference data and comparing with it.
 
 The stored data are in ``tests/data/``, written by the scripts of ``tests/_precompute/``

@@ -128,8 +128,10 @@ def test_t_tail_against_the_doublet_lattice(table, mach, k):
     kernel across each line, approximate I1, I2) within 0.1 % of each block's largest
     entry, where a surface receives from one ahead of it or beside it. Receivers upstream
     of their loads (the wing from the fin and tail) get a hundred times less, and there
-    panelaero's approximations of I1 and I2 are the larger error: the coplanar limit in
-    test_tail_sinking_into_the_wing_plane holds those entries to the table's 1e-6."""
+    panelaero's approximations of I1 and I2 are the larger error: the independent
+    reference (test_against_the_independent_reference) holds ours to 4e-6 there, and on
+    this grid's worst entry (wing from fin, M = 0.5, k = 0.3) the mpmath reference gives
+    ours to 1e-8 where panelaero's differs by 2.6 % of the block's largest."""
     grid, sizes = _t_tail()
     got = _matrix(grid, table, mach=mach, k=k)
     want = panelaero.normalwash_matrix(grid, mach=mach, k=k, ref_chord=1.0)

@@ -172,22 +172,24 @@ def test_t_tail_loads_against_the_doublet_lattice(table):
             assert abs(a - b) <= 0.01 * max(abs(b), 0.05 * scale)
 
 
-def test_tail_sinking_into_the_wing_plane(table):
+@pytest.mark.parametrize(("mach", "k"), [(0.5, 0.3), (0.7, 1.0)])
+def test_tail_sinking_into_the_wing_plane(table, mach, k):
     """A tail h below the wing plane tends to the coplanar tail (the table's exact
     strip-averaged kernel, the n = 0 wake included) as h -> 0: entries upstream (the wing
     from the tail) to 1e-5, downstream (the tail in the wing's wake sheet, where the
     non-planar kernel's wake singularity is subtracted in closed form and the rest
-    integrated on panels graded to the foot point) in proportion to h."""
+    integrated on panels graded to the foot point) in proportion to h, down to h = 1e-6
+    chord."""
     wing = Planform.rectangle(1.0, 2.0).grid(4, 8)
     nw = wing.size
 
     def tail(h):
         return Planform.trapezoid(0.6, 0.6, 1.0, origin=(3.0, 0.0, -h)).grid(3, 4)
 
-    coplanar = _matrix(BoxGrid.combine([wing, tail(0.0)]), table, mach=0.7, k=1.0)
+    coplanar = _matrix(BoxGrid.combine([wing, tail(0.0)]), table, mach=mach, k=k)
     errors = []
-    for h in (1e-3, 1e-4, 1e-5):
-        a = _matrix(BoxGrid.combine([wing, tail(h)]), table, mach=0.7, k=1.0)
+    for h in (1e-4, 1e-5, 1e-6):
+        a = _matrix(BoxGrid.combine([wing, tail(h)]), table, mach=mach, k=k)
         up = np.abs(a[:nw, nw:] - coplanar[:nw, nw:]).max() / np.abs(coplanar[:nw, nw:]).max()
         down = np.abs(a[nw:, :nw] - coplanar[nw:, :nw]).max() / np.abs(coplanar[nw:, :nw]).max()
         errors.append((up, down))

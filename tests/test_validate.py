@@ -22,6 +22,9 @@ FIGURES = (
     "fig4_steady_cla.png",
     "fig5_oscillatory.png",
     "fig6_assembly_time.png",
+    "fig7_t_tail.png",
+    "fig8_sinking_tail.png",
+    "fig9_scheme2.png",
 )
 
 

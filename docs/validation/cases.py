@@ -7,6 +7,7 @@ also return the curves their figure shows.
 
 from __future__ import annotations
 
+import itertools
 import time
 import warnings
 from collections.abc import Callable
@@ -18,8 +19,10 @@ from references.section7 import BOX, BOX_MISPRINTS, STRIP, STRIP_ROW_HIGH, K
 
 from houbolt_tables import (
     Airfoil,
+    BoxGrid,
     KernelTable,
     Planform,
+    Symmetry,
     lift_coefficient,
     moment_coefficient,
     normalwash_matrix,
@@ -914,3 +917,461 @@ def errata_numbers() -> dict:
     out["strip_row"] = strip_row
     out["strip_k"] = STRIP_ROW_HIGH
     return out
+
+
+# --------------------------------------------------------------------------------------
+# 7. Surfaces in several planes
+# --------------------------------------------------------------------------------------
+
+
+def _quiet_matrix(grid: BoxGrid, table: KernelTable, **kw) -> np.ndarray:
+    """The normalwash matrix, without Section VII's advice (coarse grids on purpose)."""
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message=".*Section VII", category=UserWarning)
+        return normalwash_matrix(grid, table, ref_chord=1.0, **kw)
+
+
+def _surface_slices(sizes: list[int]) -> list[slice]:
+    edges = np.cumsum([0, *sizes])
+    return [slice(int(a), int(b)) for a, b in itertools.pairwise(edges)]
+
+
+def _relation(grid: BoxGrid, rows: slice, cols: slice) -> str:
+    """Where a receiving surface lies from a sending one: its own plane, entirely ahead
+    of the loads ("upstream"), entirely behind them ("downstream") or beside them."""
+    if rows == cols:
+        return "own plane"
+    receive, send = grid.downwash_points[rows, 0], grid.load_points[cols, 0]
+    if receive.max() < send.min():
+        return "upstream"
+    if receive.min() > send.max():
+        return "downstream"
+    return "beside"
+
+
+def t_tail_grid(
+    chordwise: int = 8, strips: int = 16, tail_chordwise: int = 5
+) -> tuple[BoxGrid, list[str], list[slice]]:
+    """The T-tail of tests/test_nonplanar_matrix.py on a finer grid, full span.
+
+    A chord-1 rectangular wing of semispan 2; a fin on y = 0 (root chord 1, tip chord 0.8,
+    height 1, leading edge swept 20 deg) with its root's leading edge 3 chords behind the
+    wing's; a chord-0.6 rectangular tail of semispan 1 on the fin's tip, its leading edge
+    on the fin's. Strip width ``2 / strips`` on every surface.
+
+    Parameters
+    ----------
+    chordwise : int
+        Chordwise boxes of the wing and the fin.
+    strips : int
+        Strips per half of the wing (even: the fin and each tail half get half as many).
+    tail_chordwise : int
+        Chordwise boxes of the tail.
+
+    Returns
+    -------
+    grid : BoxGrid
+        The three surfaces combined.
+    names : list of str
+        "wing", "fin", "tail".
+    parts : list of slice
+        Each surface's boxes in ``grid``.
+    """
+    if strips % 2:
+        raise ValueError(f"strips must be even (the fin gets strips / 2), got {strips}")
+    half = strips // 2
+    wing = Planform.rectangle(1.0, 2.0).grid(chordwise, strips)
+    fin = Planform.trapezoid(
+        1.0, 0.8, 1.0, sweep_le_deg=20.0, dihedral_deg=90.0, origin=(3.0, 0.0, 0.0)
+    ).grid(chordwise, half, symmetry=Symmetry.NONE)
+    x_tip = 3.0 + np.tan(np.radians(20.0))
+    tail = Planform.trapezoid(0.6, 0.6, 1.0, origin=(x_tip, 0.0, 1.0)).grid(tail_chordwise, half)
+    parts = [wing, fin, tail]
+    return BoxGrid.combine(parts), ["wing", "fin", "tail"], _surface_slices([g.size for g in parts])
+
+
+def t_tail(
+    table: KernelTable,
+    *,
+    chordwise: int = 8,
+    strips: int = 16,
+    tail_chordwise: int = 5,
+    mach: float = 0.5,
+    ks: tuple[float, ...] = (0.0, 0.1, 0.3, 1.0),
+) -> dict:
+    """The T-tail of :func:`t_tail_grid` against panelaero's VLM + DLM (quartic): every
+    block's largest entry difference, and each surface's load.
+
+    Parameters
+    ----------
+    table : KernelTable
+        The kernel table (its coplanar blocks; the rest is the non-planar kernel).
+    chordwise, strips, tail_chordwise : int
+        The grid (:func:`t_tail_grid`).
+    mach : float
+        Mach number.
+    ks : tuple of float
+        Reduced frequencies omega c / (2U), c = 1 the wing chord.
+
+    Returns
+    -------
+    dict
+        ``blocks`` (one per receiver and sender: ``receiver``, ``sender``, ``relation``,
+        ``of_block`` and ``of_matrix``, the largest |ours - theirs| over the block's and
+        the matrix's largest |theirs|, and ``size``, the block's largest |theirs| over the
+        matrix's, one per k), ``loads`` (one per surface: its
+        ``downwash``, ``ours`` and ``theirs``, the sum of dCp times area per k, and
+        ``difference``, relative), ``own_plane_off_strip`` (the own-plane blocks'
+        largest difference off the load strip, over the block's largest entry, all k),
+        ``ks``, ``mach``, ``boxes``, ``layout`` and ``seconds`` (ours and panelaero's,
+        summed over the k).
+    """
+    from houbolt_tables.interop import panelaero
+
+    grid, names, parts = t_tail_grid(chordwise, strips, tail_chordwise)
+    # Heave-like incidence loads the wing and the tail; the fin, on the plane of symmetry,
+    # carries nothing in it, so it gets a sideslip-like incidence of its own.
+    columns = {"heave": -grid.normals[:, 2], "sideslip": -grid.normals[:, 1]}
+    downwash = {"wing": "heave", "fin": "sideslip", "tail": "heave"}
+    w = np.column_stack(list(columns.values()))
+    pairs = [(i, j) for i in range(len(parts)) for j in range(len(parts))]
+    of_block = np.zeros((len(pairs), len(ks)))
+    of_matrix = np.zeros((len(pairs), len(ks)))
+    scale_of_block = np.zeros((len(pairs), len(ks)))
+    loads = np.zeros((2, len(parts), len(ks)), dtype=complex)  # ours/theirs, surface, k
+    seconds = {"ours": 0.0, "panelaero": 0.0}
+    off_strip = 0.0  # own-plane entries off the load strip, over their block's largest
+    for q, k in enumerate(ks):
+        t = time.perf_counter()
+        ours = _quiet_matrix(grid, table, mach=mach, k=k)
+        seconds["ours"] += time.perf_counter() - t
+        t = time.perf_counter()
+        theirs = panelaero.normalwash_matrix(grid, mach=mach, k=k, ref_chord=1.0)
+        seconds["panelaero"] += time.perf_counter() - t
+        scale = np.abs(theirs).max()
+        for p, (i, j) in enumerate(pairs):
+            rows, cols = parts[i], parts[j]
+            diff = np.abs(ours[rows, cols] - theirs[rows, cols]).max()
+            of_block[p, q] = diff / np.abs(theirs[rows, cols]).max()
+            of_matrix[p, q] = diff / scale
+            scale_of_block[p, q] = np.abs(theirs[rows, cols]).max() / scale
+            if i == j:
+                off = grid.strip[rows, None] != grid.strip[None, cols]
+                rel = np.abs(ours[rows, cols] - theirs[rows, cols])[off]
+                off_strip = max(off_strip, rel.max() / np.abs(theirs[rows, cols]).max())
+        for c, a in enumerate((ours, theirs)):
+            dcp = np.linalg.solve(a, w)
+            for s, (name, part) in enumerate(zip(names, parts, strict=True)):
+                column = list(columns).index(downwash[name])
+                loads[c, s, q] = grid.areas[part] @ dcp[part, column]
+    blocks = [
+        {
+            "receiver": names[i],
+            "sender": names[j],
+            "relation": _relation(grid, parts[i], parts[j]),
+            "of_block": of_block[p].tolist(),
+            "of_matrix": of_matrix[p].tolist(),
+            "size": scale_of_block[p].tolist(),
+        }
+        for p, (i, j) in enumerate(pairs)
+    ]
+    surface_loads = [
+        {
+            "surface": name,
+            "downwash": downwash[name],
+            "ours": loads[0, s].tolist(),
+            "theirs": loads[1, s].tolist(),
+            "difference": (np.abs(loads[0, s] - loads[1, s]) / np.abs(loads[1, s])).tolist(),
+        }
+        for s, name in enumerate(names)
+    ]
+    sizes = {name: part.stop - part.start for name, part in zip(names, parts, strict=True)}
+    return {
+        "blocks": blocks,
+        "loads": surface_loads,
+        "ks": list(ks),
+        "mach": mach,
+        "boxes": grid.size,
+        "sizes": sizes,
+        "layout": {
+            "chordwise": chordwise,
+            "strips": strips,
+            "tail_chordwise": tail_chordwise,
+            "fin_strips": strips // 2,
+        },
+        "own_plane_off_strip": float(off_strip),
+        "seconds": seconds,
+    }
+
+
+def sinking_tail(
+    table: KernelTable,
+    *,
+    heights: tuple[float, ...] = (1e-1, 1e-2, 1e-3, 1e-4, 1e-5),
+    cases: tuple[tuple[float, float], ...] = ((0.5, 0.3), (0.7, 1.0)),
+    dihedrals: tuple[float, ...] = (1e-1, 1e-2, 1e-3, 1e-4, 1e-5),
+    dihedral_case: tuple[float, float] = (0.5, 0.3),
+) -> dict:
+    """A tail a height h below the wing plane, and dihedral going to zero, against the
+    coplanar limit (the table's Scheme I).
+
+    The wing is chord 1, semispan 2, 4 x 8 boxes a half; the tail chord 0.6, semispan 1,
+    3 x 4 boxes a half, its leading edge at x = 3 (as tests/test_nonplanar_matrix.py). At
+    h = 0 the two are coplanar, one table plane. For each h the largest entry difference
+    from h = 0 of the upstream block (the wing receiving from the tail) and the downstream
+    block (the tail from the wing), over that block's largest entry at h = 0; the same of
+    panelaero's matrix at h, and at h = 0 itself. The same-strip and other entries of the
+    smallest h are kept apart. Dihedral: the full-span wing with dihedral G (radians),
+    its two halves two planes, against the flat wing, over the cross blocks (each half
+    receiving from the other).
+
+    Parameters
+    ----------
+    table : KernelTable
+        The kernel table.
+    heights : tuple of float
+        Tail heights below the wing plane, in chords.
+    cases : tuple of (M, k)
+        Mach number and reduced frequency of each sinking-tail curve.
+    dihedrals : tuple of float
+        Dihedral angles in radians.
+    dihedral_case : (M, k)
+        Mach number and reduced frequency of the dihedral curve.
+
+    Returns
+    -------
+    dict
+        ``heights``, ``curves`` (one per case: ``mach``, ``k``, ``up``, ``down``,
+        ``panelaero_up``, ``panelaero_down`` per h, ``panelaero_at_zero``, ``up_slope``
+        (the upstream error's slope against h over the two largest h) and ``smallest``,
+        the split at the smallest h), ``dihedrals``, ``dihedral`` (per G) and
+        ``dihedral_case``.
+    """
+    from houbolt_tables.interop import panelaero
+
+    wing = Planform.rectangle(1.0, 2.0).grid(4, 8)
+    nw = wing.size
+
+    def tail(h: float) -> BoxGrid:
+        return Planform.trapezoid(0.6, 0.6, 1.0, origin=(3.0, 0.0, -h)).grid(3, 4)
+
+    up, down = (slice(0, nw), slice(nw, None)), (slice(nw, None), slice(0, nw))
+    coplanar_grid = BoxGrid.combine([wing, tail(0.0)])
+    same = coplanar_grid.strip[:, None] == coplanar_grid.strip[None, :]
+
+    def errors(a: np.ndarray, exact: np.ndarray, block) -> float:
+        return float(np.abs(a[block] - exact[block]).max() / np.abs(exact[block]).max())
+
+    def split(a: np.ndarray, exact: np.ndarray, block) -> dict:
+        rel = np.abs(a[block] - exact[block]) / np.abs(exact[block]).max()
+        return {
+            "same_strip": float(rel[same[block]].max()),
+            "others": float(rel[~same[block]].max()),
+        }
+
+    curves = []
+    for mach, k in cases:
+        exact = _quiet_matrix(coplanar_grid, table, mach=mach, k=k)
+        at_zero = panelaero.normalwash_matrix(coplanar_grid, mach=mach, k=k, ref_chord=1.0)
+        row = {"mach": mach, "k": k, "up": [], "down": [], "panelaero_up": [], "panelaero_down": []}
+        for h in heights:
+            grid = BoxGrid.combine([wing, tail(h)])
+            ours = _quiet_matrix(grid, table, mach=mach, k=k)
+            theirs = panelaero.normalwash_matrix(grid, mach=mach, k=k, ref_chord=1.0)
+            for name, a in (("", ours), ("panelaero_", theirs)):
+                row[name + "up"].append(errors(a, exact, up))
+                row[name + "down"].append(errors(a, exact, down))
+        row["panelaero_at_zero"] = {
+            "up": errors(at_zero, exact, up),
+            "down": errors(at_zero, exact, down),
+        }
+        # The rate of approach over the two largest heights, before any floor.
+        row["up_slope"] = float(
+            np.log(row["up"][0] / row["up"][1]) / np.log(heights[0] / heights[1])
+        )
+        row["smallest"] = {
+            "ours": {"up": split(ours, exact, up), "down": split(ours, exact, down)},
+            "panelaero": {"up": split(theirs, exact, up), "down": split(theirs, exact, down)},
+        }
+        curves.append(row)
+
+    mach, k = dihedral_case
+    flat_grid = Planform.rectangle(1.0, 2.0).grid(4, 8)
+    flat = _quiet_matrix(flat_grid, table, mach=mach, k=k)
+    dihedral = []
+    for g in dihedrals:
+        bent_grid = Planform.trapezoid(1.0, 1.0, 2.0, dihedral_deg=float(np.degrees(g))).grid(4, 8)
+        # Entry by entry against the flat wing: the same boxes in the same order.
+        if not np.array_equal(bent_grid.load_points, flat_grid.load_points):
+            raise ValueError("the bent and flat wings must number their boxes alike")
+        bent = _quiet_matrix(bent_grid, table, mach=mach, k=k)
+        cross = bent_grid.surface[:, None] != bent_grid.surface[None, :]
+        dihedral.append(float(np.abs(bent - flat)[cross].max() / np.abs(flat[cross]).max()))
+    return {
+        "heights": list(heights),
+        "curves": curves,
+        "dihedrals": list(dihedrals),
+        "dihedral": dihedral,
+        "dihedral_case": dihedral_case,
+    }
+
+
+def _scheme1_cut(grid: BoxGrid, a1: np.ndarray, mach: float, k: float, length: float):
+    """Scheme I with each strip's wake ending where Scheme II's dipole sheet ends
+    (docs/scheme2.md §3: minus a load exp(-i kappa (X_e - X_i)) at the sheet's end, by
+    the direct kernel)."""
+    from tablegen.kernel import kbar
+
+    lam, eps = grid.strip_width, grid.chords[0]
+    boxes = grid.size // len(np.unique(grid.strip))
+    end = (boxes + max(0, int(np.floor((length - eps / 4) / eps + 0.5)))) * eps + eps / 4
+    x = np.broadcast_to((grid.downwash_points[:, 0, None] - end) / lam, a1.shape)
+    n = np.abs(grid.strip[:, None] - grid.strip[None, :])
+    kappa = 2 * k * lam
+    phase = np.exp(-1j * kappa * (end - grid.load_points[None, :, 0]) / lam)
+    return a1 - 0.5 * eps / lam * phase * kbar(x, n, kappa, mach)
+
+
+def _unit_load_centre_by_mpmath(m: int) -> float:
+    """Curve (b) of the report's figure 9 summed term by term (mpmath.nsum): each wake
+    dipole j = 0, 1, ... adds 1/(4 p^2), p = m - j, and -pi^2/12 on its own station (eq 40),
+    in the unit 2 / (pi rho U eps)."""
+    import mpmath
+
+    def term(j):
+        p = m - j
+        return -(mpmath.pi**2) / 12 if p == 0 else mpmath.mpf(1) / (4 * p * p)
+
+    return float(mpmath.nsum(term, [0, mpmath.inf]))
+
+
+def scheme2(
+    table: KernelTable,
+    *,
+    boxes: tuple[int, ...] = (4, 8, 16),
+    mach: float = 0.5,
+    k: float = 0.5,
+    wake: float = 20.0,
+    wake_lengths: tuple[float, ...] = (1.0, 2.0, 5.0, 10.0, 20.0),
+    wake_boxes: tuple[int, ...] = (4, 8),
+    stations: tuple[int, ...] = tuple(range(-6, 9)),
+) -> dict:
+    """Scheme II (``houbolt_tables.aero.dipoles``) against Scheme I on the AR 2 wing of
+    docs/scheme2.md §5, and the report's figure 9.
+
+    The wing is ``Planform.rectangle(1, 1)``, full span, N x N boxes a half, box averages
+    (eq 30), CL for w/U = -1.
+
+    Parameters
+    ----------
+    table : KernelTable
+        The kernel table.
+    boxes : tuple of int
+        Boxes a half (chordwise and spanwise) of the oscillatory comparison.
+    mach, k : float
+        Its Mach number and reduced frequency; the steady comparison is at the same M.
+    wake : float
+        Scheme II's wake length (chords) in the oscillatory comparison.
+    wake_lengths : tuple of float
+        Wake lengths of the steady comparison.
+    wake_boxes : tuple of int
+        Boxes a half of the steady comparison.
+    stations : tuple of int
+        Mid-stations m of figure 9.
+
+    Returns
+    -------
+    dict
+        ``oscillatory`` (per N: ``cl_1``, ``cl_2``, ``difference`` and ``entries``, the
+        largest entry difference over max|A_I|), ``slope`` (of the CL difference against N,
+        fitted), ``richardson`` (of the two finest N, both schemes, and their
+        ``difference``), ``steady`` (per N and L: ``difference`` of the CL from Scheme I's
+        whole wake and ``cut``, max|A_II - A_I cut| / max|A_I|), ``wake_slope`` (of the
+        steady difference against L over the two longest wakes, last N),
+        ``figure9`` (per m: ``interval`` and ``centre`` of ``unit_load_downwash``, the
+        exact ``eq63`` and the largest differences from eq 63 and from the mpmath sums) and
+        ``seconds`` of ``dipole_matrix`` at the largest N.
+    """
+    from houbolt_tables.aero.dipoles import dipole_matrix, unit_load_downwash
+
+    wing = Planform.rectangle(1.0, 1.0)
+
+    def lift(grid: BoxGrid, a: np.ndarray) -> complex:
+        return complex(lift_coefficient(grid, np.linalg.solve(a, -np.ones(grid.size))))
+
+    rows, seconds = [], 0.0
+    for n in boxes:
+        grid = wing.grid(n, n)
+        a1 = _quiet_matrix(grid, table, mach=mach, k=k)
+        t = time.perf_counter()
+        a2 = dipole_matrix(grid, mach=mach, k=k, ref_chord=1.0, wake_length=wake)
+        seconds = time.perf_counter() - t  # the last, the largest N
+        cl1, cl2 = lift(grid, a1), lift(grid, a2)
+        rows.append(
+            {
+                "boxes": n,
+                "cl_1": cl1,
+                "cl_2": cl2,
+                "difference": abs(cl2 / cl1 - 1),
+                "entries": float(np.abs(a2 - a1).max() / np.abs(a1).max()),
+            }
+        )
+    coarse, fine = rows[-2], rows[-1]
+    r1 = complex(richardson(coarse["cl_1"], fine["cl_1"]))
+    r2 = complex(richardson(coarse["cl_2"], fine["cl_2"]))
+    steady = []
+    for n in wake_boxes:
+        grid = wing.grid(n, n)
+        a1 = _quiet_matrix(grid, table, mach=mach, k=0.0)
+        cl1 = lift(grid, a1)
+        for length in wake_lengths:
+            a2 = dipole_matrix(grid, mach=mach, k=0.0, ref_chord=1.0, wake_length=length)
+            cut = _scheme1_cut(grid, a1, mach, 0.0, length)
+            steady.append(
+                {
+                    "boxes": n,
+                    "length": length,
+                    "difference": abs(lift(grid, a2) / cl1 - 1),
+                    "cut": float(np.abs(a2 - cut).max() / np.abs(a1).max()),
+                }
+            )
+    diffs = np.array([r["difference"] for r in rows])
+    slope = float(np.polyfit(np.log(boxes), np.log(diffs), 1)[0])
+    if len(wake_lengths) < 2:
+        raise ValueError(f"wake_lengths needs two lengths or more, got {wake_lengths!r}")
+    near, far = sorted(
+        (r for r in steady if r["boxes"] == wake_boxes[-1]), key=lambda r: r["length"]
+    )[-2:]
+    wake_slope = float(
+        np.log(far["difference"] / near["difference"]) / np.log(far["length"] / near["length"])
+    )
+    m = np.asarray(stations)
+    interval = unit_load_downwash(m)
+    centre = unit_load_downwash(m, averaging="centre")
+    eq63 = -1.0 / (2.0 * (2.0 * m + 1.0))  # w = -1/(2 pi rho U x), x = (m + 1/2) eps
+    by_mpmath = np.array([_unit_load_centre_by_mpmath(int(j)) for j in m])
+    return {
+        "oscillatory": rows,
+        "mach": mach,
+        "k": k,
+        "wake": wake,
+        "richardson": {
+            "pair": (coarse["boxes"], fine["boxes"]),
+            "cl_1": r1,
+            "cl_2": r2,
+            "difference": abs(r2 / r1 - 1),
+        },
+        "slope": slope,
+        "steady": steady,
+        "wake_slope": wake_slope,
+        "figure9": {
+            "m": m,
+            "interval": interval,
+            "centre": centre,
+            "eq63": eq63,
+            "interval_vs_eq63": float(np.abs(interval - eq63).max()),
+            "centre_vs_mpmath": float(np.abs(centre - by_mpmath).max()),
+            "next_to_load": float(centre[m == 0][0] / interval[m == 0][0] - 1),
+        },
+        "seconds": seconds,
+    }

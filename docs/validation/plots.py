@@ -1,4 +1,4 @@
-"""The six figures of the validation report, drawn from the numbers of :mod:`.cases`.
+"""The figures of the validation report, drawn from the numbers of :mod:`.cases`.
 
 Each function takes a case's result and the output folder, saves its PNG there and
 returns the file's path. The only module of the package that imports matplotlib.
@@ -29,6 +29,9 @@ FIGURES = {
     "steady_cla": "fig4_steady_cla.png",
     "oscillatory": "fig5_oscillatory.png",
     "assembly_time": "fig6_assembly_time.png",
+    "t_tail": "fig7_t_tail.png",
+    "sinking_tail": "fig8_sinking_tail.png",
+    "scheme2": "fig9_scheme2.png",
 }
 
 
@@ -492,3 +495,246 @@ def assembly_time(result: dict, out: Path) -> Path:
     ax.legend(fontsize=8)
     fig.tight_layout()
     return _save(fig, out, "assembly_time")
+
+
+#: Line style of a block by where its receiver lies from its sender (:func:`.cases.t_tail`).
+RELATION_STYLES = {"downstream": "-", "upstream": "--", "beside": "-.", "own plane": ":"}
+
+
+def t_tail(result: dict, out: Path) -> Path:
+    """Figure 7: the T-tail's block differences from panelaero against k, relative to each
+    block's largest entry and to the matrix's, and each surface's load difference.
+
+    Parameters
+    ----------
+    result : dict
+        The result of :func:`.cases.t_tail`.
+    out : Path
+        The folder to write the figure to.
+
+    Returns
+    -------
+    Path
+        The figure's file.
+    """
+    ks = np.asarray(result["ks"])
+    moving = ks > 0  # steady, both codes are the vortex lattice: stated, not drawn
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5.8))
+    colours = {}
+    for block in result["blocks"]:
+        key = f"{block['receiver']} from {block['sender']}"
+        colour = colours.setdefault(block["receiver"] + block["sender"], f"C{len(colours)}")
+        style = RELATION_STYLES[block["relation"]]
+        for ax, values in zip(axes[:2], (block["of_block"], block["of_matrix"]), strict=True):
+            ax.loglog(
+                ks[moving],
+                np.asarray(values)[moving],
+                style,
+                marker="o",
+                color=colour,
+                label=f"{key} ({block['relation']})",
+            )
+    steady = max(max(np.asarray(b["of_matrix"])[~moving], default=0.0) for b in result["blocks"])
+    if not moving.all():
+        axes[1].text(
+            0.03,
+            0.95,
+            f"k = 0: every block within {steady:.1g} of the matrix (both the vortex lattice)",
+            transform=axes[1].transAxes,
+            fontsize=8,
+            va="top",
+        )
+    axes[0].set_ylabel("max |ours - panelaero| / max |panelaero| of the block")
+    axes[0].set_title("(a) relative to each block's largest entry", fontsize=10)
+    axes[1].set_ylabel("max |ours - panelaero| / max |panelaero| of the matrix")
+    axes[1].set_title("(b) relative to the matrix's largest entry", fontsize=10)
+    for load in result["loads"]:
+        axes[2].loglog(
+            ks[moving],
+            100 * np.asarray(load["difference"])[moving],
+            "o-",
+            label=f"{load['surface']} ({load['downwash']}-like incidence)",
+        )
+    axes[2].set_ylabel("|load - panelaero's| / |panelaero's|  (%)")
+    axes[2].set_title("(c) each surface's load, sum of dCp times area", fontsize=10)
+    axes[2].legend(fontsize=8)
+    for ax in axes:
+        ax.set_xlabel("k = omega c / (2U)")
+        ax.grid(True, which="both", alpha=0.3)
+    lay = result["layout"]
+    fig.suptitle(
+        f"T-tail against panelaero's VLM + DLM (quartic), M = {result['mach']:g}: wing "
+        f"{lay['chordwise']} x {lay['strips']} boxes a half, fin {lay['chordwise']} x "
+        f"{lay['fin_strips']}, tail {lay['tail_chordwise']} x {lay['fin_strips']} a half "
+        f"({result['boxes']} boxes)",
+        fontsize=11,
+    )
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=5, fontsize=8)
+    fig.tight_layout(rect=(0, 0.1, 1, 1))
+    return _save(fig, out, "t_tail")
+
+
+def sinking_tail(result: dict, out: Path) -> Path:
+    """Figure 8: the tail sinking into the wing plane, upstream and downstream blocks
+    against the coplanar limit (this package and panelaero), and dihedral going to zero.
+
+    Parameters
+    ----------
+    result : dict
+        The result of :func:`.cases.sinking_tail`.
+    out : Path
+        The folder to write the figure to.
+
+    Returns
+    -------
+    Path
+        The figure's file.
+    """
+    h = np.asarray(result["heights"])
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5))
+    panels = (
+        (axes[0], "up", "(a) upstream block: the wing receiving from the tail"),
+        (axes[1], "down", "(b) downstream block: the tail receiving from the wing"),
+    )
+    for ax, block, title in panels:
+        for i, curve in enumerate(result["curves"]):
+            case = f"M = {curve['mach']:g}, k = {curve['k']:g}"
+            ax.loglog(h, curve[block], "o-", color=f"C{i}", label=f"this package, {case}")
+            ax.loglog(
+                h,
+                curve["panelaero_" + block],
+                "s--",
+                mfc="none",
+                color=f"C{i}",
+                label=f"panelaero, {case}",
+            )
+            ax.axhline(
+                curve["panelaero_at_zero"][block],
+                ls=":",
+                color=f"C{i}",
+                lw=1,
+                label=f"panelaero at h = 0, {case}",
+            )
+        ax.set_xlabel("h, the tail's height below the wing plane  (chords)")
+        ax.set_ylabel("max |A(h) - A_coplanar| / max |A_coplanar| of the block")
+        ax.set_title(title, fontsize=10)
+        ax.legend(fontsize=7, loc="lower right" if block == "down" else "center left")
+    g = np.asarray(result["dihedrals"])
+    mach, k = result["dihedral_case"]
+    axes[2].loglog(g, result["dihedral"], "o-", color="C2", label=f"M = {mach:g}, k = {k:g}")
+    axes[2].set_xlabel("dihedral G  (radians)")
+    axes[2].set_ylabel("max |A(G) - A_flat| / max |A_flat|, blocks between the halves")
+    axes[2].set_title("(c) dihedral going to zero: full-span wing, two planes", fontsize=10)
+    axes[2].legend(fontsize=8)
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle(
+        "Limits of the non-planar kernel: the coplanar result is the table's Scheme I",
+        fontsize=11,
+    )
+    fig.tight_layout()
+    return _save(fig, out, "sinking_tail")
+
+
+def scheme2(result: dict, out: Path) -> Path:
+    """Figure 9: Scheme II against Scheme I, oscillating against the box count and steady
+    against the wake length, and the report's figure 9 (the downwash of a unit load).
+
+    Parameters
+    ----------
+    result : dict
+        The result of :func:`.cases.scheme2`.
+    out : Path
+        The folder to write the figure to.
+
+    Returns
+    -------
+    Path
+        The figure's file.
+    """
+    fig, axes = plt.subplots(1, 3, figsize=(15, 5))
+    ax = axes[0]
+    rows = result["oscillatory"]
+    n = np.array([r["boxes"] for r in rows], dtype=float)
+    cl = np.array([r["difference"] for r in rows])
+    ax.loglog(n, cl, "o-", color="C0", label="|CL_II / CL_I - 1|")
+    ax.loglog(
+        n,
+        [r["entries"] for r in rows],
+        "s--",
+        color="C1",
+        mfc="none",
+        label="max |A_II - A_I| / max |A_I|",
+    )
+    ax.loglog(n, cl[0] * n[0] / n, ":", color="0.4", label="1/N")
+    rich = result["richardson"]
+    ax.text(
+        0.03,
+        0.03,
+        f"Richardson {rich['pair'][0]} -> {rich['pair'][1]}: the two limits "
+        f"{rich['difference']:.2g} apart",
+        transform=ax.transAxes,
+        fontsize=8,
+    )
+    ax.set_xlabel("boxes N a half (N x N)")
+    ax.set_title(
+        f"(a) M = {result['mach']:g}, k = {result['k']:g}, wake {result['wake']:g} chords",
+        fontsize=10,
+    )
+    ax.set_xticks(n)
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+    ax.xaxis.set_minor_formatter(FuncFormatter(lambda v, _: ""))
+    ax.legend(fontsize=8)
+    ax = axes[1]
+    steady = result["steady"]
+    for i, boxes in enumerate(sorted({r["boxes"] for r in steady})):
+        these = [r for r in steady if r["boxes"] == boxes]
+        length = np.array([r["length"] for r in these])
+        diff = np.array([r["difference"] for r in these])
+        ax.loglog(length, diff, "o-", color=f"C{i}", label=f"{boxes} x {boxes} a half")
+    ax.loglog(length, diff[-1] * (length[-1] / length) ** 2, ":", color="0.4", label="1/L^2")
+    cut = max(r["cut"] for r in steady)
+    ax.text(
+        0.03,
+        0.03,
+        f"A_II = A_I with the wake cut at L: to {cut:.1g} of max |A_I|",
+        transform=ax.transAxes,
+        fontsize=8,
+    )
+    ax.set_xlabel("Scheme II's wake length L behind the trailing edge  (chords)")
+    ax.set_title(f"(b) steady, M = {result['mach']:g}: the wake's truncation", fontsize=10)
+    ax.legend(fontsize=8)
+    for ax in axes[:2]:
+        ax.set_ylabel("Scheme II against Scheme I (whole wake)")
+    ax = axes[2]
+    f9 = result["figure9"]
+    x = np.asarray(f9["m"]) + 0.5
+    for side in (x < 0, x > 0):
+        dense = np.linspace(x[side].min(), x[side].max(), 200)
+        ax.plot(dense, -0.25 / dense, "-", color="0.6", lw=1)
+    ax.plot([], [], "-", color="0.6", label="exact, eq 63: -1/(2 pi rho U x)")
+    ax.plot(
+        x,
+        f9["interval"],
+        "o",
+        color="C0",
+        mfc="none",
+        ms=8,
+        label="(a) interval averages, eq 39 (Solution 2)",
+    )
+    ax.plot(x, f9["centre"], "x", color="C3", ms=8, label="(b) centre values, eq 40 (Solution 3)")
+    ax.axhline(0.0, color="0.6", lw=0.6)
+    ax.axvline(0.0, color="0.6", lw=0.6)
+    ax.set_xlabel("x / eps  (mid-stations; the load at x = 0)")
+    ax.set_ylabel("downwash of a unit load  (units of 2 / (pi rho U eps))")
+    ax.set_title(
+        f"(c) the report's figure 9: (b) is {100 * f9['next_to_load']:.2f} % next to the load",
+        fontsize=10,
+    )
+    ax.legend(fontsize=8, loc="center right", bbox_to_anchor=(1.0, 0.68))
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    fig.suptitle("Scheme II (discrete potential dipoles) against Scheme I, AR 2 wing", fontsize=11)
+    fig.tight_layout()
+    return _save(fig, out, "scheme2")

@@ -61,6 +61,23 @@ SUMMARY = (
         "1e6 random lookups (own kappa, M per point / shared)",
         "{lookup_random} / {lookup_shared}",
     ),
+    (
+        "T-tail ({tt_boxes} boxes), M = {tt_mach:g}, k <= {tt_kmax:g}, against panelaero's DLM",
+        "blocks with the receiver behind or beside the sender within {tt_between} of the "
+        "block; upstream blocks {tt_up_block} of the block, {tt_up_matrix} of the matrix; "
+        "surface loads within {tt_loads}",
+    ),
+    (
+        "tail sinking into the wing plane, h = {sink_h_max:g} .. {sink_h_min:g} chords; "
+        "dihedral going to zero",
+        "the coplanar (table) blocks reached to {sink_up_min} upstream, {sink_down_min} "
+        "downstream; flat wing to {dih_min}",
+    ),
+    (
+        "Scheme II (discrete dipoles) against Scheme I, AR 2, M = {s2_mach:g}, k = {s2_k:g}",
+        "CL {s2_cl_list} on N = {s2_boxes} boxes a half (first order); Richardson limits "
+        "{s2_rich_diff} apart; steady, equal to Scheme I with the wake cut to {s2_cut}",
+    ),
 )
 
 ERRATA = (
@@ -246,6 +263,226 @@ def _eq67_note(eq67: dict) -> str:
     )
 
 
+def _complex(value: complex) -> str:
+    return f"{value.real:.4f}{value.imag:+.4f}i"
+
+
+def _t_tail_tables(tt: dict) -> tuple[str, str]:
+    """The T-tail's block table (difference over the block's / the matrix's largest entry
+    per k > 0, the block's size at the largest k) and its load table (per cent per k)."""
+    ks = tt["ks"]
+    moving = [i for i, k in enumerate(ks) if k > 0]
+    header = ["block (receiver from sender)", "receiver lies"]
+    header += [f"k = {ks[i]:g}" for i in moving]
+    header.append(f"block's max / matrix's max (k = {ks[-1]:g})")
+    blocks = [tuple(header)]
+    for b in tt["blocks"]:
+        cells = [f"{b['receiver']} from {b['sender']}", b["relation"]]
+        cells += [f"{_g(b['of_block'][i], 2)} / {_g(b['of_matrix'][i], 2)}" for i in moving]
+        cells.append(_g(b["size"][-1], 2))
+        blocks.append(tuple(cells))
+    loads = [("surface", "incidence", *(f"k = {k:g}" for k in ks))]
+    for load in tt["loads"]:
+        loads.append(
+            (load["surface"], f"{load['downwash']}-like", *(_pct(d) for d in load["difference"]))
+        )
+    return _markdown_table(blocks, {}), _markdown_table(loads, {})
+
+
+def _t_tail_values(tt: dict) -> dict:
+    """The T-tail's summary numbers: worst block differences by where the receiver lies
+    (k > 0), the steady worst, the loads, the times."""
+    moving = [i for i, k in enumerate(tt["ks"]) if k > 0]
+    steady = [i for i, k in enumerate(tt["ks"]) if k == 0]
+
+    def worst(relations: tuple[str, ...], key: str) -> float:
+        return max(b[key][i] for b in tt["blocks"] if b["relation"] in relations for i in moving)
+
+    lay = tt["layout"]
+    return {
+        "tt_boxes": tt["boxes"],
+        "tt_mach": tt["mach"],
+        "tt_kmax": max(tt["ks"]),
+        "tt_nk": len(tt["ks"]),
+        "tt_wing": f"{lay['chordwise']} x {lay['strips']}",
+        "tt_fin": f"{lay['chordwise']} x {lay['fin_strips']}",
+        "tt_tail": f"{lay['tail_chordwise']} x {lay['fin_strips']}",
+        "tt_lam": 2.0 / lay["strips"],
+        "tt_between": _g(worst(("downstream", "beside"), "of_block"), 2),
+        "tt_up_block": _pct(worst(("upstream",), "of_block")),
+        "tt_up_matrix": _g(worst(("upstream",), "of_matrix"), 2),
+        "tt_own": _pct(worst(("own plane",), "of_block")),
+        "tt_own_off": _g(tt["own_plane_off_strip"], 2),
+        "tt_steady": _g(max(b["of_matrix"][i] for b in tt["blocks"] for i in steady), 2)
+        if steady
+        else "-",
+        "tt_loads": _pct(max(d["difference"][i] for d in tt["loads"] for i in moving)),
+        "tt_ours_s": _seconds(tt["seconds"]["ours"]),
+        "tt_pa_s": _seconds(tt["seconds"]["panelaero"]),
+    }
+
+
+def _sinking_table(sink: dict) -> str:
+    """Per h, per (M, k): upstream and downstream, this package / panelaero."""
+    header = ["h (chords)"]
+    for c in sink["curves"]:
+        case = f"M = {c['mach']:g}, k = {c['k']:g}"
+        header += [f"{case}: upstream, ours / panelaero", "downstream, ours / panelaero"]
+    rows = [tuple(header)]
+    for i, h in enumerate(sink["heights"]):
+        cells = [f"{h:g}"]
+        for c in sink["curves"]:
+            cells.append(f"{_g(c['up'][i], 2)} / {_g(c['panelaero_up'][i], 2)}")
+            cells.append(f"{_g(c['down'][i], 2)} / {_g(c['panelaero_down'][i], 2)}")
+        rows.append(tuple(cells))
+    cells = ["0 (panelaero's coplanar matrix)"]
+    for c in sink["curves"]:
+        cells += [f"- / {_g(c['panelaero_at_zero'][b], 2)}" for b in ("up", "down")]
+    rows.append(tuple(cells))
+    return _markdown_table(rows, {})
+
+
+def _floor_sentence(sink: dict) -> str:
+    """Whether the downstream block levels off before the smallest h, and where."""
+    curves = sink["curves"]
+    levels = all(
+        len(c["down"]) > 1 and abs(c["down"][-1] / c["down"][-2] - 1) < 0.1 for c in curves
+    )
+    split = ", ".join(
+        f"{_g(c['smallest']['ours']['down']['same_strip'], 2)} on the tail's own strips and "
+        f"{_g(c['smallest']['ours']['down']['others'], 2)} elsewhere at M = {c['mach']:g}, "
+        f"k = {c['k']:g}"
+        for c in curves
+    )
+    if not levels:
+        return f"At the smallest h the downstream block is {split}."
+    return (
+        "The downstream block levels off instead: its difference changes by less than 10 % "
+        "between the two smallest h, so it is no longer the distance but the non-planar "
+        "kernel's own error for a receiver in the wake sheet, on the sender's own strip "
+        f"({split})."
+    )
+
+
+def _coplanar_verdict(sink: dict) -> str:
+    """Which code the coplanar limit bears out in the upstream block, if the numbers say."""
+    curves = sink["curves"]
+    ours = max(c["up"][-1] for c in curves)
+    theirs = min(min(c["panelaero_up"][-1], c["panelaero_at_zero"]["up"]) for c in curves)
+    h = sink["heights"][-1]
+    if ours >= 0.01 * theirs:
+        return (
+            f"At h = {h:g} this package's upstream block is {_g(ours, 2)} from the coplanar "
+            f"one, panelaero's at least {_g(theirs, 2)}: the limit does not decide between "
+            "the two codes' upstream entries."
+        )
+    theirs_up = [(c, c["smallest"]["panelaero"]["up"]) for c in curves]
+    split = "; ".join(
+        f"M = {c['mach']:g}, k = {c['k']:g}: {_g(e['same_strip'], 2)} on the tail's strips, "
+        f"{_g(e['others'], 2)} on the others"
+        for c, e in theirs_up
+    )
+    return (
+        "Where the two codes' upstream entries differ and the exact answer is known, this "
+        f"limit says which is right: at h = {h:g} this package's upstream block is within "
+        f"{_g(ours, 2)} of the coplanar one; panelaero's is at least {_g(theirs, 2)} away "
+        "from it, there and at h = 0, where it is its own planar doublet lattice "
+        f"({split}). The limit does not measure the T-tail's own upstream blocks (7.1), "
+        "whose geometry it does not share."
+    )
+
+
+def _scheme2_tables(s2: dict) -> tuple[str, str]:
+    """Scheme II's oscillatory table (per N) and steady table (per L, a column per N)."""
+    rows = [
+        (
+            "boxes a half",
+            "CL Scheme I",
+            "CL Scheme II",
+            "\\|CL_II / CL_I - 1\\|",
+            "max\\|A_II - A_I\\| / max\\|A_I\\|",
+        )
+    ]
+    for r in s2["oscillatory"]:
+        rows.append(
+            (
+                f"{r['boxes']} x {r['boxes']}",
+                _complex(r["cl_1"]),
+                _complex(r["cl_2"]),
+                _pct(r["difference"]),
+                _g(r["entries"], 2),
+            )
+        )
+    rich = s2["richardson"]
+    rows.append(
+        (
+            "Richardson {} -> {}".format(*rich["pair"]),
+            _complex(rich["cl_1"]),
+            _complex(rich["cl_2"]),
+            _pct(rich["difference"]),
+            "-",
+        )
+    )
+    boxes = sorted({r["boxes"] for r in s2["steady"]})
+    lengths = sorted({r["length"] for r in s2["steady"]})
+    steady = [("L / c", *(f"{n} x {n}: CL, max\\|A_II - A_I cut\\|" for n in boxes))]
+    for length in lengths:
+        cells = [f"{length:g}"]
+        for n in boxes:
+            r = next(r for r in s2["steady"] if r["boxes"] == n and r["length"] == length)
+            cells.append(f"{_pct(r['difference'])}, {_g(r['cut'], 2)}")
+        steady.append(tuple(cells))
+    return _markdown_table(rows, {}), _markdown_table(steady, {})
+
+
+def _nonplanar_values(r: dict) -> dict:
+    """The numbers of section 7 and its summary rows."""
+    sink, s2 = r["sinking_tail"], r["scheme2"]
+    f9 = s2["figure9"]
+    tt_blocks, tt_loads = _t_tail_tables(r["t_tail"])
+    sink_split = r["sinking_tail"]["curves"]
+    s2_table, s2_steady = _scheme2_tables(s2)
+    mach, k = sink["dihedral_case"]
+    return {
+        **_t_tail_values(r["t_tail"]),
+        "tt_block_table": tt_blocks,
+        "tt_load_table": tt_loads,
+        "sink_table": _sinking_table(sink),
+        "sink_cases": ", ".join(f"({c['mach']:g}, {c['k']:g})" for c in sink_split),
+        "sink_h_max": max(sink["heights"]),
+        "sink_h_min": min(sink["heights"]),
+        "sink_up_min": _g(max(c["up"][-1] for c in sink_split), 2),
+        "sink_down_min": _g(max(c["down"][-1] for c in sink_split), 2),
+        "sink_slopes": ", ".join(f"{c['up_slope']:.2f}" for c in sink_split),
+        "floor_sentence": _floor_sentence(sink),
+        "coplanar_verdict": _coplanar_verdict(sink),
+        "dih_mach": mach,
+        "dih_k": k,
+        "dih_min": _g(sink["dihedral"][-1], 2),
+        "dih_list": ", ".join(
+            f"{_g(d, 2)} at G = {g:g}"
+            for g, d in zip(sink["dihedrals"], sink["dihedral"], strict=True)
+        ),
+        "s2_mach": s2["mach"],
+        "s2_k": s2["k"],
+        "s2_wake": s2["wake"],
+        "s2_boxes": ", ".join(str(row["boxes"]) for row in s2["oscillatory"]),
+        "s2_cl_list": ", ".join(_pct(row["difference"]) for row in s2["oscillatory"]),
+        "s2_slope": f"{s2['slope']:.2f}",
+        "s2_rich_pair": "{} -> {}".format(*s2["richardson"]["pair"]),
+        "s2_rich_diff": _g(s2["richardson"]["difference"], 2),
+        "s2_cut": _g(max(row["cut"] for row in s2["steady"]), 2),
+        "s2_wake_slope": f"{s2['wake_slope']:.2f}",
+        "s2_table": s2_table,
+        "s2_steady_table": s2_steady,
+        "s2_seconds": _seconds(s2["seconds"]),
+        "s2_largest": s2["oscillatory"][-1]["boxes"],
+        "f9_interval": _g(f9["interval_vs_eq63"], 2),
+        "f9_centre": _g(f9["centre_vs_mpmath"], 2),
+        "f9_next": f"{100 * f9['next_to_load']:.2f} %",
+    }
+
+
 def render(table: KernelTable, r: dict, seconds: dict[str, float], total: float) -> str:
     """The report, :data:`TEMPLATE` filled with the measured numbers.
 
@@ -255,8 +492,9 @@ def render(table: KernelTable, r: dict, seconds: dict[str, float], total: float)
         The kernel table the cases ran on (its versions, domains and stated accuracy).
     r : dict
         Case name -> result: ``kernel``, ``table_error``, ``scan``, ``small_kappa``,
-        ``airfoil``, ``steady_cla``, ``oscillatory``, ``assembly_time``, ``lookup``,
-        ``dlm`` and ``errata`` (the functions of :mod:`.cases`).
+        ``airfoil``, ``steady_cla``, ``oscillatory``, ``assembly_time``, ``t_tail``,
+        ``sinking_tail``, ``scheme2``, ``lookup``, ``dlm`` and ``errata`` (the functions
+        of :mod:`.cases`).
     seconds : dict
         Figure name -> seconds its case and plot took, in the figures' order.
     total : float
@@ -422,6 +660,7 @@ def render(table: KernelTable, r: dict, seconds: dict[str, float], total: float)
         "lookup_points": r["lookup"]["points"],
         "lookup_random": _seconds(r["lookup"]["random_seconds"]),
         "lookup_shared": _seconds(r["lookup"]["shared_seconds"]),
+        **_nonplanar_values(r),
     }
     values["summary_table"] = _markdown_table(SUMMARY, values)
     values["asm_table"] = _markdown_table(asm_rows, values)

@@ -23,6 +23,14 @@ QUICK = {
     "oscillatory": {"boxes": 4, "ks": (0.0, 0.5, 1.0)},
     "assembly_time": {"sizes": {100: (10, 5), 400: (20, 10)}, "panelaero_up_to": 100},
     "lookup": {"points": 10_000},
+    "t_tail": {"chordwise": 4, "strips": 8, "tail_chordwise": 3},
+    "sinking_tail": {"heights": (1e-2, 1e-4), "dihedrals": (1e-2, 1e-4)},
+    "scheme2": {
+        "boxes": (2, 4),
+        "wake_lengths": (5.0, 10.0),
+        "wake_boxes": (2,),
+        "stations": (-1, 0, 1),
+    },
 }
 
 

@@ -113,18 +113,20 @@ def tail_integrals(u1, k, nodes, weights):
 
 
 @numba.njit(cache=True)
-def segment_integrals(ta, tb, ua, ub, k, nodes, weights):
+def segment_integrals(ta, tb, ua, ub, k, nodes, weights, fewest):
     """(int g e^{-iku} du, int u g e^{-iku} du) over [ua, ub], g = 1 - u/sqrt(1+u^2),
     with ta, tb = asinh(ua), asinh(ub).
 
     In tau = asinh(u) the integrands are e^{-tau} e^{-ik sinh tau} (times sinh tau), smooth
     and slowly varying: Gauss panels of at most 0.75 in tau and 2 radians of phase.
+    Short panels take the 2- or 4-point rule (errors below 1e-8 and 1e-12 of the
+    segment there), no fewer than ``fewest`` points: the caller's demand, since near the
+    wake sheet the kernel multiplies the integrals' errors by 1/r1^2.
     """
     reach = max((tb - ta) / 0.75, k * (ub - ua) / 2.0)
     panels = max(1, math.ceil(reach))
-    # Short panels take the 2- or 4-point rule: their errors there are below 1e-8 and
-    # 1e-11 of the segment.
     rule = 2 if reach < 0.1 else 4 if reach < 0.4 else 8
+    rule = max(rule, fewest)
     step = (tb - ta) / panels
     i0 = 0j
     j0 = 0j
@@ -385,6 +387,11 @@ def add_block(
                 t2 = (y0 * nry + z0 * nrz) * (y0 * nsy + z0 * nsz)
                 wake = -2.0 * (t1 * r2 - 2.0 * t2) / (r2 * r2)
                 k1 = omega_over_u * r1
+                # An integral's error delta costs the entry about delta / r1 (in strip
+                # widths): near the line the segments take more points, and within 1e-3
+                # of a half-width each box takes its own contour.
+                direct = r1 < 1e-3 * half
+                fewest = 2 if r1 > half else 4 if r1 > 0.05 * half else 8
                 i0 = 0j
                 j0 = 0j
                 u_prev = 0.0
@@ -394,10 +401,12 @@ def add_block(
                     big_r = math.sqrt(x0 * x0 + beta2 * r2)
                     u1 = (mach * big_r - x0) / (beta2 * r1)
                     t1_ = math.asinh(u1)
-                    if j == last - 1:
+                    if j == last - 1 or direct:
                         i0, j0 = tail_integrals(u1, k1, nodes, weights)
                     else:
-                        di, dj = segment_integrals(t1_, t_prev, u1, u_prev, k1, nodes, weights)
+                        di, dj = segment_integrals(
+                            t1_, t_prev, u1, u_prev, k1, nodes, weights, fewest
+                        )
                         i0 += di
                         j0 += dj
                     u_prev = u1

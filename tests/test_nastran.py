@@ -1,6 +1,8 @@
 """The Nastran reader (houbolt_tables.interop.nastran): decks written with pyNastran's BDF
-writer, the real op2 of pyNastran's models/aero/2_mode_flutter, and MSC's pt145 swept wing
-with modes from its own beam solved here (tests/data/nastran).
+writer, the real op2 of pyNastran's models/aero/2_mode_flutter, MSC's pt145 swept wing
+with modes from its own beam solved here, and the BAH wing with its tail in another plane
+(tests/data/nastran); surfaces in several planes (a fin, a T-tail, dihedral) against the
+same surfaces built with Planform and BoxGrid.combine.
 
 Runs where pyNastran is installed (numpy < 2: the `.venv-nastran` environment); skips
 elsewhere.
@@ -231,23 +233,12 @@ def test_control_surface_from_aesurf_is_the_flap_mode(tmp_path):
 
 
 def test_unsupported_cards_are_named(tmp_path):
-    dihedral = [(1, [0, 0, 0], 1.0, [0, 4, 0.7], 1.0, 8, 4)]
-    with pytest.raises(ValueError, match=r"CAERO1 1 is not in a plane"):
-        load_model(_deck(tmp_path / "dihedral.bdf", dihedral))
-
     def body(bdf):
         bdf.add_paero2(2, "ZY", 0.2, 1.0, [1, 2], [1, 2])
         bdf.add_caero2(500, 2, 1, [-1.0, 0.0, 0.0], 3.0, nsb=4, nint=4)
 
     with pytest.raises(ValueError, match=r"CAERO2 500: only CAERO1"):
         load_model(_deck(tmp_path / "body.bdf", RECTANGLE, extra=body))
-
-    def tail(bdf):
-        p1, p4 = np.array([3.0, 0.0, 0.5]), np.array([3.0, 2.0, 0.5])
-        bdf.add_caero1(3001, 1, 1, p1, 1.0, p4, 1.0, nspan=4, nchord=2)
-
-    with pytest.raises(ValueError, match=r"CAERO1 3001 lies in z = 0.5"):
-        load_model(_deck(tmp_path / "tail.bdf", RECTANGLE, extra=tail))
 
 
 @pytest.fixture(scope="module")
@@ -617,3 +608,423 @@ def test_qhh_command_writes_q_and_the_normalwash_matrices(plate, table, tmp_path
     ajj = Normalwash.from_hdf5(tmp_path / "ajj.h5")
     np.testing.assert_array_equal(ajj.ks, q.ks)
     np.testing.assert_array_equal(ajj.matrices[-1], last)
+
+
+# -- Surfaces in several planes (issue 13) ---------------------------------------------------
+
+
+def _planes_deck(path, panels, *, sym_xz, splines=(), extra=None):
+    """A deck of CAERO1 panels in 3-D (eid, p1, x12, p4, x43, nspan, nchord), AERO (REFC 1,
+    SYMXZ) and MKAERO1; ``splines``: (kind, CAERO1 eid, grid points (x, y, z), CID) each
+    on a SET1 of its own grids, over the whole panel."""
+    from pyNastran.bdf.bdf import BDF
+
+    bdf = BDF(debug=None)
+    bdf.add_paero1(1)
+    boxes = {}
+    for eid, p1, x12, p4, x43, nspan, nchord in panels:
+        p1, p4 = np.asarray(p1, dtype=float), np.asarray(p4, dtype=float)
+        bdf.add_caero1(eid, 1, 1, p1, x12, p4, x43, nspan=nspan, nchord=nchord)
+        boxes[eid] = nspan * nchord
+    gid = 1
+    for number, (kind, caero, points, cid) in enumerate(splines):
+        ids = []
+        for point in points:
+            bdf.add_grid(gid, [float(v) for v in point])
+            ids.append(gid)
+            gid += 1
+        bdf.add_set1(100 + number, ids)
+        last = caero + boxes[caero] - 1
+        if kind == "SPLINE1":
+            bdf.add_spline1(5000 + number, caero, caero, last, 100 + number)
+        else:
+            bdf.add_spline2(5000 + number, caero, caero, last, 100 + number, cid=cid, dthx=-1.0)
+    bdf.add_aero(1.0, 1.0, 1.2, sym_xz=sym_xz)
+    bdf.add_mkaero1([0.5], [0.0, 0.1, 0.3])
+    if extra is not None:
+        extra(bdf)
+    bdf.write_bdf(str(path), size=16)
+    return path
+
+
+def _corners(p1, x12, p4, x43):
+    """The four corners of a CAERO1, in its plane: structural points for its SPLINE1."""
+    p1, p4 = np.asarray(p1, dtype=float), np.asarray(p4, dtype=float)
+    chord = np.array([1.0, 0.0, 0.0])
+    return [p1, p1 + x12 * chord, p4, p4 + x43 * chord]
+
+
+def _rigid_motions(motions, points):
+    """NastranModes (CD = 0, ACSID = 0) of rigid motions (omega, centre, translation):
+    T = omega x (p - centre) + translation, R = omega at each point."""
+    points = np.asarray(points, dtype=float)
+    shapes = np.zeros((len(motions), len(points), 6))
+    for j, (omega, centre, move) in enumerate(motions):
+        shapes[j, :, :3] = np.cross(omega, points - np.asarray(centre)) + move
+        shapes[j, :, 3:] = omega
+    return NastranModes(
+        ids=np.arange(1, len(points) + 1),
+        shapes=shapes,
+        eigenvalues=np.arange(1.0, len(motions) + 1),
+        names=tuple(f"rigid {j}" for j in range(len(motions))),
+    )
+
+
+def _rigid_by_hand(grid, motions):
+    """The same motions as Modes.from_displacement: d . n at the points, (d d/dx) . n."""
+
+    def displacement(x, y, z):
+        p = np.column_stack([x, y, z])
+        return np.stack([np.cross(w, p - np.asarray(c)) + t for w, c, t in motions], axis=-1)
+
+    def slope(x, y, z):
+        rate = np.stack([np.cross(w, [1.0, 0.0, 0.0]) for w, _, _ in motions], axis=-1)
+        return np.broadcast_to(rate, (len(x), 3, len(motions)))
+
+    return ht.Modes.from_displacement(grid, displacement, slope)
+
+
+# A T-tail: a swept, tapered wing; a fin on the centre line (y = 0) from z = 0 to 1; a
+# horizontal tail on top of it at z = 1. Strips of 0.25 everywhere.
+WING_TIP = ([0.5, 2.0, 0.0], 0.6)
+FIN = (2001, [3.0, 0.0, 0.0], 1.0, [3.5, 0.0, 1.0], 0.5, 4, 2)
+TAIL_TIP = ([3.75, 1.0, 1.0], 0.25)
+
+
+def _t_tail_panels(full):
+    """Starboard wing 1101 and tail 3101 from root to tip; with ``full`` the port halves
+    1001 and 3001 from tip to root (their strips then run from y = -2 and -1 inwards)."""
+    wing = (1101, [0.0, 0.0, 0.0], 1.0, WING_TIP[0], WING_TIP[1], 8, 4)
+    tail = (3101, [3.5, 0.0, 1.0], 0.5, TAIL_TIP[0], TAIL_TIP[1], 4, 2)
+    if not full:
+        return [wing, FIN, tail]
+
+    def port(point):
+        return [point[0], -point[1], point[2]]
+
+    port_wing = (1001, port(WING_TIP[0]), WING_TIP[1], [0.0, 0.0, 0.0], 1.0, 8, 4)
+    port_tail = (3001, port(TAIL_TIP[0]), TAIL_TIP[1], [3.5, 0.0, 1.0], 0.5, 4, 2)
+    return [port_wing, wing, FIN, port_tail, tail]
+
+
+def _t_tail_by_hand(symmetry):
+    """The same surfaces by Planform and BoxGrid.combine."""
+    wing = ht.Planform.trapezoid(1.0, 0.6, 2.0, math.degrees(math.atan(0.25)))
+    fin = ht.Planform.trapezoid(1.0, 0.5, 1.0, math.degrees(math.atan(0.5)), 90.0, (3, 0, 0))
+    tail = ht.Planform.trapezoid(0.5, 0.25, 1.0, math.degrees(math.atan(0.25)), 0.0, (3.5, 0, 1))
+    if symmetry is ht.Symmetry.NONE:  # full spans; the fin has no image
+        parts = [wing.grid(4, 8), fin.grid(2, 4, symmetry=symmetry), tail.grid(2, 4)]
+    else:
+        parts = [wing.grid(4, 8, symmetry=symmetry), fin.grid(2, 4, symmetry=symmetry),
+                 tail.grid(2, 4, symmetry=symmetry)]  # fmt: skip
+    return ht.BoxGrid.combine(parts)
+
+
+# The rudder's hinge: through (3.5, 0, 0) along the fin's mid-chord line (0.25, 0, 1).
+RUDDER_HINGE = (np.array([0.25, 0.0, 1.0]) / math.hypot(0.25, 1.0), np.array([3.5, 0.0, 0.0]))
+
+
+def _rudder(bdf):
+    """AESURF RUD: the fin's aft boxes turn about RUDDER_HINGE, the y axis of CORD2R 60
+    (its z axis -y, its x axis y cross z = (h_z, 0, -h_x))."""
+    h, o = RUDDER_HINGE
+    bdf.add_cord2r(60, o, o - np.array([0.0, 1.0, 0.0]), o + np.array([h[2], 0.0, -h[0]]))
+    bdf.add_aelist(61, [2001 + 2 * s + 1 for s in range(4)])
+    bdf.add_aesurf(1, "RUD", 60, 61)
+
+
+@pytest.mark.parametrize("sym_xz", [0, -1])
+def test_t_tail_deck_is_the_combined_planform_grid(tmp_path, sym_xz):
+    symmetry = ht.Symmetry(sym_xz)
+    panels = _t_tail_panels(full=sym_xz == 0)
+    # Each surface splined on its own corners; the fin by a beam on its mid-chord line
+    # x = 3.5, the y axis of CORD2R 50: up (z axis -y) or, with SYMXZ = -1, down (z axis
+    # +y; the torsion is the rotation about the axis pointing up the fin all the same).
+    splines = [("SPLINE1", eid, _corners(p1, x12, p4, x43), 0)
+               for eid, p1, x12, p4, x43, _, _ in panels if eid != 2001]  # fmt: skip
+    splines.append(("SPLINE2", 2001, [[3.5, 0.0, z] for z in (0.0, 0.4, 1.0)], 50))
+
+    def extra(bdf):
+        bdf.add_cord2r(50, [3.5, 0.0, 0.0], [3.5, -1.0 if sym_xz == 0 else 1.0, 0.0],
+                       [4.5, 0.0, 0.0])  # fmt: skip
+        _rudder(bdf)
+
+    path = _planes_deck(tmp_path / "t_tail.bdf", panels, sym_xz=sym_xz, splines=splines,
+                        extra=extra)  # fmt: skip
+    # Antisymmetric motions about the x axis (roll, yaw about x = 2, sideslip); a full
+    # span also heaves and pitches (about x = 0.4, z = 0.5).
+    motions = [([1.0, 0, 0], [0, 0, 0], [0, 0, 0]), ([0, 0, 1.0], [2.0, 0, 0], [0, 0, 0]),
+               ([0, 0, 0], [0, 0, 0], [0, 1.0, 0])]  # fmt: skip
+    if symmetry is ht.Symmetry.NONE:
+        motions += [([0, 0, 0], [0, 0, 0], [0, 0, 1.0]), ([0, 1.0, 0], [0.4, 0, 0.5], [0, 0, 0])]
+    points = [q for _, _, pts, _ in splines for q in pts]
+    model = load_model(path, modes=_rigid_motions(motions, points))
+    grid = model.grid
+
+    # Frames and normals by hand: the wing's plane z = 0, the fin on y = 0 going up (its
+    # normal to port), the tail's plane z = 1.
+    assert grid.frames == (ht.SurfaceFrame(0, 0, 0), ht.SurfaceFrame(0, 0, 90),
+                           ht.SurfaceFrame(0, 1, 0))  # fmt: skip
+    assert grid.frames[1].on_symmetry_plane and grid.symmetry is symmetry
+    fin = model.box_ids // 1000 == 2
+    tail = model.box_ids // 1000 == 3
+    np.testing.assert_array_equal(grid.normals[fin], np.tile([0.0, -1.0, 0.0], (8, 1)))
+    np.testing.assert_array_equal(grid.normals[~fin], np.tile([0.0, 0.0, 1.0], (np.sum(~fin), 1)))
+    # 3-D load points by hand from the cards: on the fin, strip s at z = (s + 1/2) / 4, its
+    # leading edge at x = 3 + z / 2 and chord 1 - z / 2, boxes of half the chord.
+    z = (np.repeat(np.arange(4), 2) + 0.5) / 4
+    x = 3 + z / 2 + (1 - z / 2) * (np.tile([0, 1], 4) + 0.25) / 2
+    np.testing.assert_allclose(grid.load_points_3d[fin],
+                               np.column_stack([x, np.zeros(8), z]), atol=1e-12)  # fmt: skip
+    np.testing.assert_array_equal(model.box_ids[fin], 2001 + np.arange(8))
+    # The tail: y = (s + 1/2) / 4 across both halves, x from its leading edge 3.5 + |y| / 4
+    # and chord 0.5 - |y| / 4, at z = 1.
+    y = grid.load_points_3d[tail, 1]
+    strips = np.arange(-4, 4) if sym_xz == 0 else np.arange(4)
+    np.testing.assert_allclose(y, np.repeat((strips + 0.5) / 4, 2), atol=1e-12)
+    chord = 0.5 - np.abs(y) / 4
+    x = 3.5 + np.abs(y) / 4 + chord * (np.tile([0, 1], len(strips)) + 0.25) / 2
+    np.testing.assert_allclose(grid.load_points_3d[tail, 0], x, atol=1e-12)
+    np.testing.assert_array_equal(grid.load_points_3d[tail, 2], 1.0)
+    # The port tail runs from its tip: its first box (3001) is on strip -4.
+    if sym_xz == 0:
+        assert model.box_ids[tail][0] == 3001 and grid.strip[tail][0] == -4
+
+    # The whole grid: the combined Planform grids, box for box.
+    hand = _t_tail_by_hand(symmetry)
+    assert grid.frames == hand.frames and grid.strip_width == hand.strip_width
+    for name in ("strip", "surface"):
+        np.testing.assert_array_equal(getattr(grid, name), getattr(hand, name))
+    for name in ("load_points", "downwash_points", "areas", "chords"):
+        np.testing.assert_allclose(getattr(grid, name), getattr(hand, name), atol=1e-12)
+
+    # Splines: rigid motions of the grids (fin by the beam) are the rigid motions of the
+    # boxes along their normals.
+    want = _rigid_by_hand(grid, motions)
+    assert model.unsplined.size == 0 and model.structure.modes.symmetry is symmetry
+    for name in ("load_z", "downwash_z", "downwash_slope"):
+        np.testing.assert_allclose(getattr(model.structure.modes, name), getattr(want, name),
+                                   atol=1e-10)  # fmt: skip
+    # The rudder: its boxes turn by 1 rad about the hinge, d = h x (p - o), the rest stay.
+    h, o = RUDDER_HINGE
+    aft = np.isin(model.box_ids, [2001 + 2 * s + 1 for s in range(4)])
+    rudder = model.controls["RUD"]
+    for name, points in (("load_z", grid.load_points_3d), ("downwash_z", grid.downwash_points_3d)):
+        turned = np.einsum("ij,ij->i", np.cross(h, points - o), grid.normals)
+        np.testing.assert_allclose(getattr(rudder, name)[:, 0], np.where(aft, turned, 0.0),
+                                   atol=1e-12)  # fmt: skip
+    slope = np.cross(h, [1.0, 0.0, 0.0]) @ np.array([0.0, -1.0, 0.0])
+    np.testing.assert_allclose(rudder.downwash_slope[:, 0], np.where(aft, slope, 0.0), atol=1e-12)
+
+
+# Dihedral 36.87 deg (tan G = 3/4): the starboard half from (0, 0, 0) to (0.5, 2, 1.5),
+# chords 1 and 0.6, 5 strips of 0.5 along the span; the port half its mirror image.
+DIHEDRAL_TIP = np.array([0.5, 2.0, 1.5])
+
+
+def test_dihedral_cards_from_tip_to_root_keep_their_box_numbers(tmp_path):
+    """Starboard 1001 from tip to root, port 1101 from root to tip: both run against their
+    plane's span direction (G outside [-90, 90] as given), and keep Nastran's box
+    numbering; the port half lies in the mirrored frame on strips < 0, as Planform's."""
+    tip = DIHEDRAL_TIP
+    port_tip = tip * [1, -1, 1]
+    panels = [(1001, tip, 0.6, [0.0, 0.0, 0.0], 1.0, 5, 3),
+              (1101, [0.0, 0.0, 0.0], 1.0, port_tip, 0.6, 5, 3)]  # fmt: skip
+    splines = [("SPLINE1", eid, _corners(p1, x12, p4, x43), 0)
+               for eid, p1, x12, p4, x43, _, _ in panels]  # fmt: skip
+    motions = [([0, 0, 0], [0, 0, 0], [0, 0, 1.0]), ([0, 1.0, 0], [0.3, 0, 0], [0, 0, 0]),
+               ([1.0, 0, 0], [0, 0, 0.2], [0, 0, 0])]  # fmt: skip
+    path = _planes_deck(tmp_path / "dihedral.bdf", panels, sym_xz=0, splines=splines)
+    points = [q for _, _, pts, _ in splines for q in pts]
+    model = load_model(path, modes=_rigid_motions(motions, points))
+    grid = model.grid
+    dihedral = math.degrees(math.atan2(1.5, 2.0))
+    assert grid.frames == (ht.SurfaceFrame(0, 0, dihedral), ht.SurfaceFrame(0, 0, -dihedral))
+    np.testing.assert_allclose(grid.normals[:15], np.tile([0, -0.6, 0.8], (15, 1)), atol=1e-15)
+    np.testing.assert_allclose(grid.normals[15:], np.tile([0, 0.6, 0.8], (15, 1)), atol=1e-15)
+    # Card order: 1001's strips from its point 1 (the tip) in, 1101's from the root out.
+    np.testing.assert_array_equal(model.box_ids, np.r_[1001:1016, 1101:1116])
+    np.testing.assert_array_equal(grid.strip, np.repeat([4, 3, 2, 1, 0, -1, -2, -3, -4, -5], 3))
+    # 3-D points by hand: strip centre at the fraction f = (|s| + 1/2) / 5 of the way to the
+    # tip, leading edge at 0.5 f, chord 1 - 0.4 f, boxes of a third of it.
+    f = (np.abs(grid.strip + 0.5)) / 5
+    along = np.tile([0, 1, 2], 10) + 0.25
+    x = 0.5 * f + (1 - 0.4 * f) * along / 3
+    y = np.sign(grid.strip + 0.5) * 2.0 * f
+    np.testing.assert_allclose(grid.load_points_3d, np.column_stack([x, y, 1.5 * f]), atol=1e-12)
+    hand = ht.Planform.trapezoid(1.0, 0.6, 2.5, math.degrees(math.atan(0.2)), dihedral).grid(3, 5)
+    assert grid.frames == hand.frames
+    mine, theirs = (np.lexsort((g.load_points[:, 0], g.strip, g.surface)) for g in (grid, hand))
+    for name in ("strip", "surface"):
+        np.testing.assert_array_equal(getattr(grid, name)[mine], getattr(hand, name)[theirs])
+    for name in ("load_points", "downwash_points", "areas", "chords"):
+        np.testing.assert_allclose(getattr(grid, name)[mine], getattr(hand, name)[theirs],
+                                   atol=1e-12)  # fmt: skip
+    # SPLINE1 in each half's own plane: heave, pitch and roll of the grids.
+    want = _rigid_by_hand(grid, motions)
+    for name in ("load_z", "downwash_z", "downwash_slope"):
+        np.testing.assert_allclose(getattr(model.structure.modes, name), getattr(want, name),
+                                   atol=1e-10)  # fmt: skip
+
+
+def test_panels_in_one_plane_share_its_strip_lattice(tmp_path):
+    """A second fin panel above the first: its edges must lie whole strips from the plane's
+    root along eta (z here), as strip edges must from y = 0 in a horizontal plane."""
+    low = FIN
+    high = (2101, [3.7, 0.0, 1.1], 0.5, [4.0, 0.0, 2.1], 0.4, 4, 2)  # edges at z = 1.1, 2.1
+    path = _planes_deck(tmp_path / "fins.bdf", [low, high], sym_xz=1)
+    with pytest.raises(
+        ValueError,
+        match=r"CAERO1 2101 strip edge eta = 1\.1 \(from the root \(y, z\) = \(0, 0\) of its "
+        r"plane, dihedral 90\) is not a whole multiple of the strip width 0\.25: .*regrid=True",
+    ):
+        load_model(path)
+    model = load_model(path, regrid=True)
+    assert model.grid.frames == (ht.SurfaceFrame(0, 0, 90),)
+    assert model.grid.strip_width == pytest.approx(0.1)
+    np.testing.assert_array_equal(np.unique(model.grid.strip[model.box_ids >= 2101]),
+                                  np.arange(11, 21))  # fmt: skip
+    # On the lattice (the upper panel from z = 1.25), the deck's own boxes are read.
+    high = (2101, [3.7, 0.0, 1.25], 0.5, [4.0, 0.0, 2.25], 0.4, 4, 2)
+    model = load_model(_planes_deck(tmp_path / "fins2.bdf", [low, high], sym_xz=1))
+    assert len(model.grid.frames) == 1
+    np.testing.assert_array_equal(
+        model.grid.strip[model.box_ids >= 2101], np.repeat(np.arange(5, 9), 2)
+    )
+
+
+def test_panels_out_of_reach_are_refused_by_name(tmp_path):
+    # Points 1 and 4 differ in x only: no span.
+    along_x = [(7, [0.0, 1.0, 0.5], 1.0, [2.0, 1.0, 0.5], 1.0, 4, 2)]
+    with pytest.raises(ValueError, match=r"CAERO1 7 points 1 and 4 .* differ in x only"):
+        load_model(_planes_deck(tmp_path / "x.bdf", along_x, sym_xz=0))
+    # A port half with a symmetry plane.
+    port = [(1001, [0.0, 0.0, 0.0], 1.0, DIHEDRAL_TIP * [1, -1, 1], 0.6, 5, 3)]
+    with pytest.raises(ValueError, match=r"CAERO1 1001 reaches y < 0 with SYMXZ = 1"):
+        load_model(_planes_deck(tmp_path / "port.bdf", port, sym_xz=1))
+    # A beam spline whose axis (the y axis of the basic frame) leaves the fin's plane.
+    spline = [("SPLINE2", 2001, [[3.5, 0.0, z] for z in (0.0, 1.0)], 0)]
+    with pytest.raises(ValueError, match=r"SPLINE2 5000: the y axis of CID 0, .* leaves the "
+                                         r"plane of CAERO1 2001"):  # fmt: skip
+        load_model(_planes_deck(tmp_path / "axis.bdf", [FIN], sym_xz=1, splines=spline))
+
+
+# The BAH wing (the jet transport wing of Bisplinghoff, Ashley and Halfman) with a horizontal
+# tail: ACSID 2 turns x downstream and z down from the basic frame, so the tail, 0.5 m below
+# the wing in the basic frame, lies at z = +0.5 in the aerodynamic frame.
+BAH = DATA / "bah_plane.bdf"
+BAH_AXIS = 0.0  # the wing's elastic axis, GRID 1-6 at basic x = 0
+
+
+def _bah(path, *, tail_z=-0.5, lattice=False):
+    """The deck with the tail spline's DZ = 0 (the reader interpolates; the tail grids hang
+    rigidly on GRID 1 by RBARs, so they move rigidly, which DZ = 1 reproduces too); the tail
+    at basic z = ``tail_z`` (CORD2R 3 moved); ``lattice``: its span 5.08 (8 strips of the
+    wing's 0.635 instead of 7 of 0.714, SPLINE2 802 over all 32 boxes), on the wing's
+    lattice without a re-grid."""
+    from pyNastran.bdf.bdf import read_bdf
+
+    bdf = read_bdf(str(BAH), debug=None)
+    bdf.splines[802].dz = 0.0
+    if tail_z != -0.5:
+        del bdf.coords[3]
+        bdf.add_cord2r(3, [-13.0, 0.0, tail_z], [-13.0, 0.0, tail_z - 0.5],
+                       [-14.0, 0.0, tail_z + 0.5])  # fmt: skip
+    if lattice:
+        tail = bdf.caeros[901]
+        tail.p4 = np.array([tail.p4[0], 5.08, tail.p4[2]])
+        tail.nspan = 8
+        bdf.splines[802].box2 = 932
+    bdf.write_bdf(str(path))
+    return path
+
+
+def _bah_rigid_modes(bdf_path):
+    """Heave (up in the aerodynamic frame) and pitch (nose up about x = BAH_AXIS, z = 0)
+    of every grid, given in the basic frame (CD = 0): basic = (-x, y, -z) of the aero."""
+    from pyNastran.bdf.bdf import read_bdf
+
+    bdf = read_bdf(str(bdf_path), debug=None)
+    ids = sorted(bdf.nodes)
+    flip = np.array([-1.0, 1.0, -1.0])
+    aero = np.array([bdf.nodes[g].get_position() for g in ids]) * flip
+    shapes = np.zeros((2, len(ids), 6))
+    shapes[0, :, :3] = [0.0, 0.0, 1.0]
+    shapes[1, :, :3] = np.cross([0.0, 1.0, 0.0], aero - [BAH_AXIS, 0.0, 0.0])
+    shapes[1, :, 3:] = [0.0, 1.0, 0.0]
+    shapes[:, :, :3] *= flip
+    shapes[:, :, 3:] *= flip
+    return NastranModes(np.array(ids), shapes, np.array([1.0, 4.0]), names=("heave", "pitch"))
+
+
+def test_bah_tail_below_the_wing_is_read(tmp_path):
+    # The deck as published: wing strips 12.7 / 20 = 0.635, tail 5 / 7 = 0.714 wide.
+    with pytest.raises(ValueError, match=r"CAERO1 901 strip 0 spans y = 0 to 0\.714286.*"
+                                         r"regrid=True"):  # fmt: skip
+        load_model(BAH)
+    with pytest.raises(ValueError, match=r"SPLINE2 802 DZ = 1\.0: only DZ = 0"):
+        load_model(BAH, regrid=True)
+    path = _bah(tmp_path / "bah.bdf")
+    model = load_model(path, regrid=True, modes=_bah_rigid_modes(path))
+    grid = model.grid
+    assert model.symmetry is ht.Symmetry.SYMMETRIC and model.ref_chord == 4.0
+    # One lattice for 12.7 and 5: 127 and 50 strips of 0.1.
+    assert grid.strip_width == pytest.approx(0.1) and grid.size == 127 * 10 + 50 * 4
+    assert grid.frames == (ht.SurfaceFrame(0, 0, 0), ht.SurfaceFrame(0, 0.5, 0))
+    tail = grid.surface == 1
+    np.testing.assert_array_equal(tail, model.box_ids >= 901)
+    # The tail's boxes: z = 0.5 in the aerodynamic frame (basic z = -0.5), x from the
+    # card by hand: CP 3 puts P1 = (-2, 0, 0) at basic (-11, 0, -0.5), aero (11, 0, 0.5),
+    # and P4 = (-1.5, 5, 0) at aero (11.5, 5, 0.5); chords 3.5 and 2.
+    points = grid.load_points_3d[tail]
+    np.testing.assert_array_equal(points[:, 2], 0.5)
+    y = points[:, 1]
+    np.testing.assert_allclose(y, np.repeat(np.arange(50) + 0.5, 4) / 10, atol=1e-12)
+    le, chord = 11 + 0.5 * y / 5, 3.5 - 1.5 * y / 5
+    np.testing.assert_allclose(points[:, 0], le + chord * (np.tile(np.arange(4), 50) + 0.25) / 4,
+                               atol=1e-12)  # fmt: skip
+    # Each new box carries the Nastran box holding its centre: strips of 5/7, 4 boxes each.
+    centre = 0.5 * (grid.load_points[tail] + grid.downwash_points[tail])
+    strip = np.floor(centre[:, 1] / (5 / 7))
+    box = np.floor((centre[:, 0] - le) / chord * 4)
+    np.testing.assert_array_equal(model.box_ids[tail], 901 + 4 * strip + box)
+    np.testing.assert_array_equal(np.unique(model.box_ids[~tail]), np.arange(601, 801))
+    # SPLINE2 on both planes: the grids' rigid heave and pitch are the boxes'.
+    want = ht.rigid_modes(grid, BAH_AXIS, ("heave", "pitch"))
+    assert model.unsplined.size == 0
+    for name in ("load_z", "downwash_z", "downwash_slope"):
+        np.testing.assert_allclose(getattr(model.structure.modes, name), getattr(want, name),
+                                   atol=1e-10)  # fmt: skip
+
+
+def test_bah_tail_out_of_the_wing_plane_changes_q(tmp_path, table):
+    """The tail 0.5 m off the wing plane against the same tail in it: Q of rigid heave and
+    pitch changes by 2 to 8 % of max |Q| (issue 13). Measured at M = 0: 5.6 %, 2.1 % and
+    5.0 % at k = 0.001, 0.2 and 1 (the wing's downwash at the tail, less in the tail's own
+    plane; the pitch moment's entry changes most)."""
+    ks = [0.001, 0.2, 1.0]
+    q = {}
+    for tail_z in (-0.5, 0.0):
+        path = _bah(tmp_path / f"bah_{tail_z}.bdf", tail_z=tail_z, lattice=True)
+        model = load_model(path, modes=_bah_rigid_modes(path))
+        assert len(model.grid.frames) == (2 if tail_z else 1) and model.grid.size == 232
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", UserWarning)  # Section VII's coarse-grid advice
+            q[tail_z] = ht.generalized_aero_forces(model.structure.modes, table, mach=0.0, k=ks,
+                                                   ref_chord=model.ref_chord)  # fmt: skip
+        if tail_z:
+            # The deck's grid is the two trapezoids built by hand from the cards.
+            wing = ht.Planform.trapezoid(5.7, 2.5, 12.7, math.degrees(math.atan(0.89 / 12.7)),
+                                         origin=(-2.0, 0.0, 0.0))  # fmt: skip
+            tail = ht.Planform.trapezoid(3.5, 2.0, 5.08, math.degrees(math.atan(0.5 / 5.08)),
+                                         origin=(11.0, 0.0, 0.5))  # fmt: skip
+            hand = ht.BoxGrid.combine([wing.grid(10, 20, symmetric=True),
+                                       tail.grid(4, 8, symmetric=True)])  # fmt: skip
+            assert model.grid.frames == hand.frames
+            np.testing.assert_array_equal(model.grid.strip, hand.strip)
+            for name in ("load_points", "downwash_points", "areas", "chords"):
+                np.testing.assert_allclose(getattr(model.grid, name), getattr(hand, name),
+                                           rtol=1e-12, atol=1e-12)  # fmt: skip
+    for i, k in enumerate(ks):
+        change = np.abs(q[-0.5][i] - q[0.0][i]).max() / np.abs(q[-0.5][i]).max()
+        assert 0.02 < change < 0.08, (k, change)

@@ -1,8 +1,11 @@
 """Reading a Nastran bulk-data deck's aerodynamic cards (through pyNastran) into plain data.
 
 Everything here is in the aerodynamic frame, the coordinate system ``ACSID`` of the AERO
-(or AEROS) card: x downstream, z up, boxes in a plane ``z = const``. pyNastran is imported
-on call only (the extra ``houbolt-tables[nastran]``), so the package imports without it.
+(or AEROS) card: x downstream. Each CAERO1 lies in a plane containing the x direction,
+given by its points 1 and 4 (docs/theory.md section 12): a
+:class:`~houbolt_tables.SurfaceFrame` per plane, shared by all panels in it, the boxes
+held in the plane's in-plane coordinates (x, eta). pyNastran is imported on call only (the
+extra ``houbolt-tables[nastran]``), so the package imports without it.
 """
 
 from __future__ import annotations
@@ -15,16 +18,21 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from houbolt_tables.surfaces.frame import SurfaceFrame
 from houbolt_tables.surfaces.grid import BoxGrid
 from houbolt_tables.surfaces.symmetry import Symmetry
 
 __all__ = ["FlutterCase", "Panel", "import_pynastran", "read_deck"]
 
-#: Relative tolerance (of the span) for a panel's plane.
+#: Relative tolerance (of the span) for a panel's extent across the flow.
 TOLERANCE = 1e-6
 #: Relative tolerance (of the strip width) for equal strips on the lattice: decks print
 #: coordinates to 5-8 digits, and the grid snaps its strips to the lattice within this.
 LATTICE_TOLERANCE = 1e-4
+#: Relative tolerance (of the span) for a panel's direction and plane, for the same reason:
+#: panels within it of one plane share it, and directions within it of the y or z axis are
+#: taken as horizontal or vertical.
+PLANE_TOLERANCE = 1e-4
 #: How many times finer than the deck's finest strip a re-grid may go to fit every edge.
 REGRID_REACH = 8
 #: The FLUTTER methods read, and what each FLFACT of the card holds.
@@ -48,7 +56,7 @@ def import_pynastran(module: str) -> Any:
 
 @dataclass(frozen=True, eq=False)
 class Panel:
-    """One CAERO1 macro panel in the aerodynamic frame.
+    """One CAERO1 macro panel in the aerodynamic frame, in its plane's coordinates.
 
     Attributes
     ----------
@@ -56,11 +64,16 @@ class Panel:
         The card's EID; its boxes are numbered ``eid + strip * nchord + box`` (strips from
         the side of point 1, boxes leading to trailing edge).
     p1, p4 : ndarray (2,)
-        (x, y) of the leading-edge points 1 (with chord x12) and 4 (with chord x43).
+        (x, eta) of the leading-edge points 1 (with chord x12) and 4 (with chord x43): x
+        along the aerodynamic x axis, eta the distance from ``frame``'s root line along its
+        span direction (on a horizontal panel eta is y). eta decreases from 1 to 4 on a
+        card that runs against the span direction (tip to root).
     x12, x43 : float
         Chords at points 1 and 4, along x.
-    z : float
-        The panel's plane.
+    frame : SurfaceFrame
+        The panel's plane (every panel in that plane has the same frame): horizontal
+        ``SurfaceFrame(0, z, 0)``, any other ``SurfaceFrame(y0, z0, G)`` with G in
+        [-90, 90] and the root at the panel point of the plane nearest y = 0.
     span_fractions, chord_fractions : ndarray
         Strip edges (fractions of the way from point 1 to point 4) and box edges (fractions
         of the local chord): NSPAN/NCHORD equal divisions or the LSPAN/LCHORD AEFACT.
@@ -71,7 +84,7 @@ class Panel:
     p4: NDArray[np.float64]
     x12: float
     x43: float
-    z: float
+    frame: SurfaceFrame
     span_fractions: NDArray[np.float64]
     chord_fractions: NDArray[np.float64]
 
@@ -81,11 +94,24 @@ class Panel:
 
     @property
     def strip_edges(self) -> NDArray[np.float64]:
-        """y of the strip edges, in the card's order."""
+        """eta of the strip edges, in the card's order."""
         return self.p1[1] + self.span_fractions * (self.p4[1] - self.p1[1])
 
+    @property
+    def along(self) -> str:
+        """The name of the span coordinate in messages: y on a horizontal panel, else eta."""
+        return "y" if self.frame.horizontal else "eta"
+
+    def in_plane(self, points: NDArray) -> NDArray[np.float64]:
+        """(x, eta) of points (n, 3) of the aerodynamic frame, projected onto the plane."""
+        points = np.asarray(points, dtype=float)
+        root = np.array([self.frame.y0, self.frame.z0])
+        eta = (points[:, 1:] - root) @ self.frame.span_direction[1:]
+        return np.column_stack([points[:, 0], eta])
+
     def locate(self, points: NDArray) -> tuple[NDArray, NDArray]:
-        """(eta, xi): fraction of the way from edge 1-2 to edge 4-3, fraction of the chord."""
+        """(eta, xi) of in-plane points (n, 2): fraction of the way from edge 1-2 to edge
+        4-3, fraction of the chord."""
         eta = (points[:, 1] - self.p1[1]) / (self.p4[1] - self.p1[1])
         le = self.p1[0] + eta * (self.p4[0] - self.p1[0])
         chord = self.x12 + eta * (self.x43 - self.x12)
@@ -94,7 +120,7 @@ class Panel:
         return eta, xi
 
     def box_ids(self, points: NDArray) -> NDArray[np.int64]:
-        """The Nastran box holding each point, -1 outside the panel."""
+        """The Nastran box holding each in-plane point, -1 outside the panel."""
         eta, xi = self.locate(points)
         strip = np.searchsorted(self.span_fractions, eta, side="right") - 1
         box = np.searchsorted(self.chord_fractions, xi, side="right") - 1
@@ -103,17 +129,17 @@ class Panel:
         return np.where(inside, self.eid + strip * self.nchord + box, -1)
 
     def boxes(self, strips: NDArray, width: float, chord_fractions: NDArray) -> dict:
-        """Box arrays of the given lattice strips (centres ``(s + 1/2) width``)."""
-        y = (strips + 0.5) * width
-        eta = (y - self.p1[1]) / (self.p4[1] - self.p1[1])
-        le = (self.p1[0] + eta * (self.p4[0] - self.p1[0]))[:, None]
-        chord = (self.x12 + eta * (self.x43 - self.x12))[:, None]
+        """Box arrays of the given lattice strips (centres ``eta = (s + 1/2) width``)."""
+        eta = (strips + 0.5) * width
+        fraction = (eta - self.p1[1]) / (self.p4[1] - self.p1[1])
+        le = (self.p1[0] + fraction * (self.p4[0] - self.p1[0]))[:, None]
+        chord = (self.x12 + fraction * (self.x43 - self.x12))[:, None]
         start = le + chord * chord_fractions[:-1]
         eps = chord * np.diff(chord_fractions)
-        yy = np.broadcast_to(y[:, None], eps.shape).ravel()
+        along = np.broadcast_to(eta[:, None], eps.shape).ravel()
         return {
-            "load_points": np.column_stack([(start + 0.25 * eps).ravel(), yy]),
-            "downwash_points": np.column_stack([(start + 0.75 * eps).ravel(), yy]),
+            "load_points": np.column_stack([(start + 0.25 * eps).ravel(), along]),
+            "downwash_points": np.column_stack([(start + 0.75 * eps).ravel(), along]),
             "areas": (eps * width).ravel(),
             "chords": eps.ravel(),
             "strip": np.broadcast_to(strips[:, None], eps.shape).ravel().astype(np.int64),
@@ -171,14 +197,17 @@ def read_deck(path: str | Path, *, regrid: bool = False) -> Deck:
     if not path.is_file():
         raise ValueError(f"bdf_path = {str(path)!r} is not a file")
     text = path.read_text(errors="replace").upper()
-    bdf = read_bdf(str(path), xref=True, punch="BEGIN BULK" not in text, debug=None)
+    # pyNastran's own checks run after the reader's CAERO1 checks: it asserts a panel's
+    # area > 0, which would otherwise answer a panel without span by an AssertionError.
+    bdf = read_bdf(str(path), validate=False, xref=True, punch="BEGIN BULK" not in text, debug=None)
     _unsupported(bdf)
     aero, symmetry = _reference_card(bdf)
     acsid = int(aero.acsid or 0)
-    panels = tuple(_panel(bdf, caero, acsid) for _, caero in sorted(bdf.caeros.items()))
-    if not panels:
+    cards = [_card(bdf, caero, acsid) for _, caero in sorted(bdf.caeros.items())]
+    if not cards:
         raise ValueError(f"{path.name} has no CAERO1 card: there is no lifting surface to read")
-    _coplanar(panels)
+    bdf.validate()
+    panels = _planes(cards)
     grid, box_ids = (_regridded if regrid else _nastran_layout)(panels, symmetry)
     return Deck(
         bdf=bdf,
@@ -237,9 +266,40 @@ def _reference_card(bdf: Any) -> tuple[Any, Symmetry]:
     return aero, Symmetry.of(int(aero.sym_xz or 0), f"{aero.type} SYMXZ")
 
 
-def _panel(bdf: Any, caero: Any, acsid: int) -> Panel:
+@dataclass(frozen=True)
+class _Card:
+    """A CAERO1's numbers in the aerodynamic frame, before its plane is known."""
+
+    eid: int
+    p1: NDArray[np.float64]
+    p4: NDArray[np.float64]
+    x12: float
+    x43: float
+    span_fractions: NDArray[np.float64]
+    chord_fractions: NDArray[np.float64]
+
+    @property
+    def dihedral(self) -> float:
+        """Dihedral G in degrees of the span direction from point 1 to point 4 in the
+        (y, z) plane, turned to point along +y (G in [-90, 90]); within PLANE_TOLERANCE of
+        horizontal or vertical, exactly 0 or +-90."""
+        dy, dz = (self.p4 - self.p1)[1:]
+        across = math.hypot(dy, dz)
+        if abs(dz) <= PLANE_TOLERANCE * across:
+            return 0.0
+        if abs(dy) <= PLANE_TOLERANCE * across:
+            return math.copysign(90.0, dz)
+        # A card whose 1 -> 4 runs to -y runs against the span direction (tip to root):
+        # its strips keep the card's order, along decreasing eta.
+        return math.degrees(math.atan2(-dz, -dy) if dy < 0 else math.atan2(dz, dy))
+
+
+def _card(bdf: Any, caero: Any, acsid: int) -> _Card:
     frame = bdf.coords[acsid]
-    p1, p4 = (frame.transform_node_to_local(p) for p in caero.get_leading_edge_points())
+    p1, p4 = (
+        np.asarray(frame.transform_node_to_local(p), dtype=float)
+        for p in caero.get_leading_edge_points()
+    )
     chord_fractions, span_fractions = (np.asarray(f, dtype=float) for f in caero.xy)
     for name, fractions in (("LCHORD", chord_fractions), ("LSPAN", span_fractions)):
         if fractions[0] != 0.0 or fractions[-1] != 1.0 or np.any(np.diff(fractions) <= 0):
@@ -247,40 +307,95 @@ def _panel(bdf: Any, caero: Any, acsid: int) -> Panel:
                 f"CAERO1 {caero.eid} {name} AEFACT holds {fractions.tolist()}: divisions must "
                 "increase from 0.0 to 1.0"
             )
-    span = float(np.hypot(*(p4 - p1)[1:]))
-    if abs(p4[2] - p1[2]) > TOLERANCE * span or abs(p4[1] - p1[1]) <= TOLERANCE * span:
+    across = float(np.hypot(*(p4 - p1)[1:]))
+    if across <= TOLERANCE * float(np.linalg.norm(p4 - p1)):
         raise ValueError(
-            f"CAERO1 {caero.eid} is not in a plane z = const of the aerodynamic frame "
-            f"(ACSID {acsid}): points 1 and 4 at (y, z) = ({p1[1]:g}, {p1[2]:g}) and "
-            f"({p4[1]:g}, {p4[2]:g}); only planar surfaces (no dihedral, no fins) are supported"
+            f"CAERO1 {caero.eid} points 1 and 4 at (x, y, z) = {_show(p1)} and {_show(p4)} "
+            f"(aerodynamic frame, ACSID {acsid}) differ in x only: the panel has no span "
+            "across the flow; its side edge 1-4 must have a y or z extent (points 1 and 4 are "
+            "the leading-edge corners, X12 and X43 the chords along x)"
         )
     if caero.x12 < 0 or caero.x43 < 0 or caero.x12 + caero.x43 <= 0:
         raise ValueError(
             f"CAERO1 {caero.eid} chords X12 = {caero.x12:g}, X43 = {caero.x43:g}: chords must "
             "be >= 0 and not both 0"
         )
-    return Panel(
+    return _Card(
         eid=int(caero.eid),
-        p1=np.asarray(p1[:2], dtype=float),
-        p4=np.asarray(p4[:2], dtype=float),
+        p1=p1,
+        p4=p4,
         x12=float(caero.x12),
         x43=float(caero.x43),
-        z=float(0.5 * (p1[2] + p4[2])),
         span_fractions=span_fractions,
         chord_fractions=chord_fractions,
     )
 
 
-def _coplanar(panels: tuple[Panel, ...]) -> None:
-    first = panels[0]
-    extent = max(abs(p.p4[1] - p.p1[1]) for p in panels)
-    for p in panels[1:]:
-        if abs(p.z - first.z) > TOLERANCE * extent:
-            raise ValueError(
-                f"CAERO1 {p.eid} lies in z = {p.z:g} and CAERO1 {first.eid} in z = "
-                f"{first.z:g} (aerodynamic frame): surfaces in different planes are not "
-                "supported yet; remove one or move it into the plane"
+def _show(point: NDArray) -> str:
+    return "(" + ", ".join(f"{v:g}" for v in point) + ")"
+
+
+def _planes(cards: list[_Card]) -> tuple[Panel, ...]:
+    """The panels on one frame per plane (docs/theory.md section 12).
+
+    Cards whose span directions agree and whose points lie in one plane (both to
+    PLANE_TOLERANCE of the largest span) share the frame of the first of them: a
+    horizontal plane ``SurfaceFrame(0, z, 0)``, any other ``SurfaceFrame(y0, z0, G)``
+    rooted at the plane's panel point nearest y = 0 (in a vertical plane, where all have
+    one y, the point least far along the span direction), on y = 0 exactly for a fin
+    within the tolerance of it.
+    """
+    scale = max(float(np.hypot(*(c.p4 - c.p1)[1:])) for c in cards)
+    groups: list[list[_Card]] = []
+    for card in cards:
+        for group in groups:
+            first = group[0]
+            # A fin going up and a ventral fin in one plane have opposite normals (their
+            # dihedrals differ by 180 degrees): two frames.
+            turn = abs(math.radians(card.dihedral - first.dihedral))
+            normal = SurfaceFrame(dihedral_deg=first.dihedral).normal[1:]
+            off = max(abs(float((p - first.p1)[1:] @ normal)) for p in (card.p1, card.p4))
+            if turn <= PLANE_TOLERANCE and off <= PLANE_TOLERANCE * scale:
+                group.append(card)
+                break
+        else:
+            groups.append([card])
+    frames = {}
+    for group in groups:
+        dihedral = group[0].dihedral
+        if dihedral == 0.0:
+            frame = SurfaceFrame(0.0, float(group[0].p1[2]), 0.0)
+        else:
+            span = SurfaceFrame(dihedral_deg=dihedral).span_direction[1:]
+            points = np.array([p[1:] for c in group for p in (c.p1, c.p4)])
+            vertical = abs(dihedral) == 90.0
+            # The plane's inboard point: nearest y = 0, or first along the span of a
+            # vertical plane (where every point has one y), so that its strips are >= 0.
+            rank = points @ span if vertical else np.abs(points[:, 0])
+            y0, z0 = (float(v) for v in points[int(np.argmin(rank))])
+            if vertical and abs(y0) <= PLANE_TOLERANCE * scale:
+                y0 = 0.0  # a fin on the symmetry plane
+            frame = SurfaceFrame(y0, z0, dihedral)
+        frames.update({c.eid: frame for c in group})
+    panels = []
+    for card in cards:
+        frame = frames[card.eid]
+        root = np.array([frame.y0, frame.z0])
+        span = frame.span_direction[1:]
+        p1, p4 = (np.array([p[0], (p[1:] - root) @ span]) for p in (card.p1, card.p4))
+        panels.append(
+            Panel(
+                eid=card.eid,
+                p1=p1,
+                p4=p4,
+                x12=card.x12,
+                x43=card.x43,
+                frame=frame,
+                span_fractions=card.span_fractions,
+                chord_fractions=card.chord_fractions,
             )
+        )
+    return tuple(panels)
 
 
 def _nastran_layout(panels: tuple[Panel, ...], symmetry: Symmetry) -> tuple[BoxGrid, NDArray]:
@@ -290,25 +405,26 @@ def _nastran_layout(panels: tuple[Panel, ...], symmetry: Symmetry) -> tuple[BoxG
     width = float(widths[ref.eid].min())
     hint = (
         f"Scheme I needs spanwise strips of one common width for the whole grid, with strip "
-        f"edges at whole multiples of it from y = 0 (here {width:g}, the narrowest strip, of "
-        f"CAERO1 {ref.eid}): change NSPAN (or LSPAN) accordingly, or pass regrid=True to cut "
-        "the same planform into equal strips"
+        f"edges at whole multiples of it from y = 0 (from the root of its plane along eta, for "
+        f"a panel out of the horizontal; here {width:g}, the narrowest strip, of CAERO1 "
+        f"{ref.eid}): change NSPAN (or LSPAN) accordingly, or pass regrid=True to cut the same "
+        "planform into equal strips"
     )
     parts, ids = [], []
     for p in panels:
-        edges = p.strip_edges
+        edges, along = p.strip_edges, p.along
         wide = np.abs(np.abs(np.diff(edges)) - width) > LATTICE_TOLERANCE * width
         if wide.any():
             j = int(np.argmax(wide))
             raise ValueError(
-                f"CAERO1 {p.eid} strip {j} spans y = {edges[j]:g} to {edges[j + 1]:g}, "
+                f"CAERO1 {p.eid} strip {j} spans {along} = {edges[j]:g} to {edges[j + 1]:g}, "
                 f"{abs(edges[j + 1] - edges[j]):g} wide: {hint}"
             )
         off = np.abs(edges / width - np.round(edges / width))
         if off.max() > LATTICE_TOLERANCE:
             raise ValueError(
-                f"CAERO1 {p.eid} strip edge y = {edges[int(np.argmax(off))]:g} is not a whole "
-                f"multiple of the strip width {width:g}: {hint}"
+                f"CAERO1 {p.eid} strip edge {along} = {edges[int(np.argmax(off))]:g}"
+                f"{_root(p)} is not a whole multiple of the strip width {width:g}: {hint}"
             )
         strips = np.round(np.minimum(edges[:-1], edges[1:]) / width).astype(np.int64)
         parts.append(p.boxes(strips, width, p.chord_fractions))
@@ -316,9 +432,20 @@ def _nastran_layout(panels: tuple[Panel, ...], symmetry: Symmetry) -> tuple[BoxG
     return _grid(parts, width, symmetry, panels), np.concatenate(ids)
 
 
+def _root(panel: Panel) -> str:
+    """Where eta is measured from, for messages about panels out of the horizontal."""
+    if panel.frame.horizontal:
+        return ""
+    f = panel.frame
+    return (
+        f" (from the root (y, z) = ({f.y0:g}, {f.z0:g}) of its plane, dihedral {f.dihedral_deg:g})"
+    )
+
+
 def _regridded(panels: tuple[Panel, ...], symmetry: Symmetry) -> tuple[BoxGrid, NDArray]:
     """The same planform on equal strips no wider than the deck's narrowest, with every
-    panel edge on the strip lattice; each panel keeps its chordwise divisions."""
+    panel edge on the strip lattice (y = 0 or its plane's root at eta = 0); each panel
+    keeps its chordwise divisions."""
     target = min(float(np.abs(np.diff(p.strip_edges)).min()) for p in panels)
     edges = np.array([e for p in panels for e in (p.p1[1], p.p4[1])])
     reach = float(np.abs(edges).max())
@@ -330,8 +457,9 @@ def _regridded(panels: tuple[Panel, ...], symmetry: Symmetry) -> tuple[BoxGrid, 
     else:
         raise ValueError(
             f"no strip width up to {REGRID_REACH} times finer than the narrowest strip "
-            f"({target:g}) puts every CAERO1 side edge (y = {sorted(set(edges.round(9)))}) on "
-            "whole multiples of it from y = 0: move the panels' side edges onto a common lattice"
+            f"({target:g}) puts every CAERO1 side edge (y, or eta from the root of its plane, "
+            f"= {sorted(set(edges.round(9)))}) on whole multiples of it from y = 0 (eta = 0): "
+            "move the panels' side edges onto a common lattice"
         )
     parts, ids = [], []
     for p in panels:
@@ -345,16 +473,29 @@ def _regridded(panels: tuple[Panel, ...], symmetry: Symmetry) -> tuple[BoxGrid, 
     return _grid(parts, width, symmetry, panels), np.concatenate(ids)
 
 
-def _grid(parts: list[dict], width: float, symmetry: Symmetry, panels) -> BoxGrid:
+def _grid(
+    parts: list[dict], width: float, symmetry: Symmetry, panels: tuple[Panel, ...]
+) -> BoxGrid:
+    """One grid of the panels' boxes in card order, a frame per plane (in order of first
+    appearance), each box's ``surface`` its panel's frame."""
+    frames = list(dict.fromkeys(p.frame for p in panels))
     arrays = {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}
-    if symmetry is not Symmetry.NONE and arrays["strip"].min() < 0:
-        p = next(p for p, part in zip(panels, parts, strict=True) if part["strip"].min() < 0)
-        raise ValueError(
-            f"CAERO1 {p.eid} reaches y < 0 with SYMXZ = {int(symmetry)}: a model with a "
-            "symmetry plane holds the starboard half (y >= 0) only; remove the port half or "
-            "set SYMXZ = 0"
-        )
-    return BoxGrid(strip_width=width, symmetry=symmetry, **arrays)
+    arrays["surface"] = np.concatenate(
+        [
+            np.full(len(part["areas"]), frames.index(p.frame))
+            for p, part in zip(panels, parts, strict=True)
+        ]
+    )
+    if symmetry is not Symmetry.NONE:
+        for p, part in zip(panels, parts, strict=True):
+            points = p.frame.to_global(part["load_points"][:, 0], part["load_points"][:, 1])
+            if part["strip"].min() < 0 or points[:, 1].min() < -LATTICE_TOLERANCE * width:
+                raise ValueError(
+                    f"CAERO1 {p.eid} reaches y < 0 with SYMXZ = {int(symmetry)}: a model with a "
+                    "symmetry plane holds the starboard half (y >= 0) only; remove the port half "
+                    "or set SYMXZ = 0"
+                )
+    return BoxGrid(strip_width=width, symmetry=symmetry, frames=tuple(frames), **arrays)
 
 
 def _mkaero(bdf: Any) -> NDArray[np.float64]:

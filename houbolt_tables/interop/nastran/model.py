@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,6 +25,7 @@ from houbolt_tables.interop.nastran.cards import (
     import_pynastran,
     read_deck,
 )
+from houbolt_tables.surfaces.frame import SurfaceFrame
 from houbolt_tables.surfaces.grid import BoxGrid
 from houbolt_tables.surfaces.symmetry import Symmetry
 
@@ -145,22 +147,31 @@ class NastranModes:
 class DeckSpline:
     """A SPLINE1 or SPLINE2 card as a linear map from grid values to its boxes.
 
+    The spline works in the plane of its CAERO1 (``frame``), in the plane's coordinates
+    (x, eta): the grids are projected onto the plane, and their displacement along the
+    plane's normal is interpolated (T3 on a horizontal panel; the boxes' deflections of
+    :class:`houbolt_tables.Modes` are along the same normal).
+
     Attributes
     ----------
     eid : int
     kind : str
-        ``SPLINE1`` (surface: T3 of the grids) or ``SPLINE2`` (beam: T3 and the rotation
-        about the axis).
+        ``SPLINE1`` (surface: the grids' displacement along the normal) or ``SPLINE2``
+        (beam: that displacement and the rotation about the axis).
     grid_ids : tuple of int
         The SET1/SET2 grids, in the order of the spline's inputs.
     rows : ndarray of int
         The grid's boxes (rows) it moves: its CAERO's boxes BOX1 to BOX2.
     spline : Spline
-        On the whole grid; only ``rows`` are used.
+        On the boxes ``rows`` alone (row i of its matrices is box ``rows[i]``), as a grid
+        in the plane's coordinates (x, eta).
     axis : ndarray (2,) or None
-        SPLINE2: the unit vector along the elastic axis (x, y).
+        SPLINE2: the unit vector along the elastic axis in the plane's coordinates
+        (x, eta), pointing outboard (eta increasing); (x, y) on a horizontal panel.
     order : ndarray of int or None
         SPLINE2: the grids in the outboard order of :meth:`Spline.beam`'s inputs.
+    frame : SurfaceFrame
+        The plane of the spline's CAERO1.
     """
 
     eid: int
@@ -170,14 +181,19 @@ class DeckSpline:
     spline: Spline
     axis: NDArray[np.float64] | None = None
     order: NDArray[np.int64] | None = None
+    frame: SurfaceFrame = field(default_factory=SurfaceFrame)
 
     def values(self, frame_values: Mapping[int, NDArray]) -> NDArray[np.float64]:
-        """The spline's inputs (p, m) from each grid's (m, 6) values in the aero frame."""
-        t3 = np.array([frame_values[g][:, 2] for g in self.grid_ids])
+        """The spline's inputs (p, m) from each grid's (m, 6) values in the aero frame:
+        (T1, T2, T3) . normal, and for SPLINE2 then (R1, R2, R3) . axis (nose up about the
+        axis pointing outboard, as :meth:`Spline.beam` takes it)."""
+        normal = self.frame.normal
+        deflection = np.array([frame_values[g][:, :3] @ normal for g in self.grid_ids])
         if self.axis is None:
-            return t3
-        twist = np.array([frame_values[g][:, 3:5] @ self.axis for g in self.grid_ids])
-        return np.concatenate([t3[self.order], twist[self.order]])
+            return deflection
+        axis = self.axis[0] * np.array([1.0, 0.0, 0.0]) + self.axis[1] * self.frame.span_direction
+        twist = np.array([frame_values[g][:, 3:] @ axis for g in self.grid_ids])
+        return np.concatenate([deflection[self.order], twist[self.order]])
 
 
 @dataclass(frozen=True, eq=False)
@@ -188,7 +204,8 @@ class NastranModel:
     ----------
     grid : BoxGrid
         The CAERO1 boxes in the aerodynamic frame, panels in card order, each strip by
-        strip from its point-1 side, leading to trailing edge.
+        strip from its point-1 side, leading to trailing edge; a frame per plane
+        (``Panel.frame``), the boxes' deflections along its normal.
     box_ids : ndarray of int (N,)
         The Nastran box holding each grid box (its own number, on Nastran's layout).
     panels : tuple of Panel
@@ -276,7 +293,7 @@ class NastranModel:
             inputs = sp.values(values)
             for out, matrix in zip(arrays, (sp.spline.load, sp.spline.downwash, sp.spline.slope),
                                    strict=True):  # fmt: skip
-                out[sp.rows] = matrix[sp.rows] @ inputs
+                out[sp.rows] = matrix @ inputs
         return Modes.from_values(self.grid, *arrays, names=eigenvectors.names)
 
     @property
@@ -407,11 +424,12 @@ def _frame_values(bdf: Any, modes: NastranModes, acsid: int) -> dict[int, NDArra
 
 
 def _positions(bdf: Any, ids: Sequence[int], acsid: int, what: str) -> NDArray[np.float64]:
+    """(x, y, z) of the grids in the aerodynamic frame."""
     frame = bdf.coords[acsid]
     missing = [g for g in ids if g not in bdf.nodes]
     if missing:
         raise ValueError(f"{what} lists grids {missing[:5]} that the deck lacks")
-    return np.array([frame.transform_node_to_local(bdf.nodes[g].get_position())[:2] for g in ids])
+    return np.array([frame.transform_node_to_local(bdf.nodes[g].get_position()) for g in ids])
 
 
 def _set_ids(deck: Deck, sid: int, what: str) -> list[int]:
@@ -426,7 +444,7 @@ def _set_ids(deck: Deck, sid: int, what: str) -> list[int]:
         if panel is None:
             raise ValueError(f"SET2 {sid} refers to CAERO1 {card.macro}, which the deck lacks")
         ids = sorted(bdf.nodes)
-        eta, xi = panel.locate(_positions(bdf, ids, deck.acsid, f"SET2 {sid}"))
+        eta, xi = panel.locate(panel.in_plane(_positions(bdf, ids, deck.acsid, f"SET2 {sid}")))
         inside = (card.sp1 <= eta) & (eta <= card.sp2) & (card.ch1 <= xi) & (xi <= card.ch2)
         return [g for g, keep in zip(ids, inside, strict=True) if keep]
     raise ValueError(f"{what} refers to {card.type} {sid}: only SET1 and SET2 are read")
@@ -446,43 +464,72 @@ def _spline(deck: Deck, eid: int, card: Any) -> DeckSpline:
     last = panel.eid + (len(panel.span_fractions) - 1) * panel.nchord - 1
     lo, hi = max(int(card.box1), panel.eid), min(int(card.box2), last)
     rows = np.flatnonzero((deck.box_ids >= lo) & (deck.box_ids <= hi))
+    if not rows.size:
+        raise ValueError(
+            f"{what} BOX1 = {card.box1}, BOX2 = {card.box2} select no box of CAERO1 {caero} "
+            f"(boxes {panel.eid} to {last}): give a box range within the panel"
+        )
     setg = int(card.setg if isinstance(card.setg, int | np.integer) else card.setg.sid)
     ids = _set_ids(deck, setg, what)
-    points = _positions(deck.bdf, ids, deck.acsid, what)
+    points = panel.in_plane(_positions(deck.bdf, ids, deck.acsid, what))
+    boxes = _plane_grid(deck.grid, rows)
     if card.type == "SPLINE1":
         method = str(getattr(card, "method", "IPS") or "IPS").upper()
         if method not in ("IPS", "TPS"):
             raise ValueError(f"{what} METHOD = {method}: only IPS and TPS are read")
-        return DeckSpline(eid, "SPLINE1", tuple(ids), rows, Spline.surface(points, deck.grid))
-    rotation = _frame(deck.bdf, int(card.cid or 0), f"{what} CID")
+        spline = Spline.surface(points, boxes)
+        return DeckSpline(eid, "SPLINE1", tuple(ids), rows, spline, frame=panel.frame)
+    cid = int(card.cid or 0)
+    rotation = _frame(deck.bdf, cid, f"{what} CID")
     aero = _frame(deck.bdf, deck.acsid, "AERO ACSID")
-    along = aero @ rotation[1]
-    origin = deck.bdf.coords[deck.acsid].transform_node_to_local(
-        deck.bdf.coords[int(card.cid or 0)].origin
-    )
-    if abs(along[2]) > TOLERANCE:
-        raise ValueError(f"{what}: the y axis of CID {card.cid} leaves the aerodynamic plane")
-    along = along[:2] / np.hypot(*along[:2])
-    stations = origin[:2] + np.outer((points - origin[:2]) @ along, along)
-    # Spline.beam takes its stations outboard (stable order in y): the inputs likewise.
+    axis = aero @ rotation[1]
+    if abs(float(axis @ panel.frame.normal)) > TOLERANCE:
+        raise ValueError(
+            f"{what}: the y axis of CID {cid}, {axis.round(6).tolist()} in the aerodynamic "
+            f"frame, leaves the plane of CAERO1 {caero} (normal "
+            f"{panel.frame.normal.round(6).tolist()}): the elastic axis must lie in the "
+            "panel's plane"
+        )
+    along = np.array([axis[0], axis @ panel.frame.span_direction])
+    # Spline.beam's torsion is nose up about the axis pointing outboard (increasing eta),
+    # whichever way the y axis of CID points.
+    along *= math.copysign(1.0 / np.hypot(*along), along[1])
+    origin = panel.in_plane(
+        deck.bdf.coords[deck.acsid].transform_node_to_local(deck.bdf.coords[cid].origin)[None]
+    )[0]
+    stations = origin + np.outer((points - origin) @ along, along)
+    # Spline.beam takes its stations outboard (stable order in eta): the inputs likewise.
     order = np.argsort(stations[:, 1], kind="stable")
-    return DeckSpline(
-        eid, "SPLINE2", tuple(ids), rows, Spline.beam(stations, deck.grid), along, order
+    spline = Spline.beam(stations, boxes)
+    return DeckSpline(eid, "SPLINE2", tuple(ids), rows, spline, along, order, panel.frame)
+
+
+def _plane_grid(grid: BoxGrid, rows: NDArray[np.int64]) -> BoxGrid:
+    """The boxes ``rows`` of one panel as a grid of their own, in their plane's coordinates
+    (x, eta) on the default frame: the plane the splines interpolate in."""
+    return BoxGrid(
+        load_points=grid.load_points[rows],
+        downwash_points=grid.downwash_points[rows],
+        areas=grid.areas[rows],
+        chords=grid.chords[rows],
+        strip=grid.strip[rows],
+        strip_width=grid.strip_width,
     )
 
 
 def _controls(deck: Deck) -> dict[str, Modes]:
     """AESURF: the boxes of ALID1 (and ALID2) rotate by 1 rad about the y axis of CID1
-    (CID2), trailing edge down: ``Z = h_x r_y - h_y r_x`` (``h`` the hinge direction, ``r``
-    from its origin), the rigid rotation, slope ``-h_y``."""
-    bdf, out = deck.bdf, {}
+    (CID2), trailing edge down: ``Z = (h x r) . n`` (``h`` the hinge direction, ``r`` from
+    its origin, ``n`` the box normal; ``h_x r_y - h_y r_x`` on a horizontal box), the rigid
+    rotation, slope ``-h . e`` (``e`` the box's span direction; ``-h_y`` horizontal)."""
+    bdf, out, grid = deck.bdf, {}, deck.grid
     frame = bdf.coords[deck.acsid]
     aero = _frame(bdf, deck.acsid, "AERO ACSID")
     for sid, card in sorted(bdf.aesurf.items()):
         what = f"AESURF {sid} ({card.label})"
         if card.eff not in (None, 1.0):
             raise ValueError(f"{what} EFF = {card.eff}: only EFF = 1 is read")
-        z, slope = np.zeros((2, deck.grid.size)), np.zeros(deck.grid.size)
+        z, slope = np.zeros((2, grid.size)), np.zeros(grid.size)
         for cid, alid in ((card.cid1, card.aelist_id1), (card.cid2, card.aelist_id2)):
             if alid is None or cid is None:
                 continue
@@ -492,14 +539,18 @@ def _controls(deck: Deck) -> dict[str, Modes]:
             rows = np.flatnonzero(np.isin(deck.box_ids, bdf.aelists[alid].elements))
             cid = int(cid if isinstance(cid, int | np.integer) else cid.cid)
             hinge = aero @ _frame(bdf, cid, f"{what} CID")[1]
-            if abs(hinge[2]) > TOLERANCE:
-                raise ValueError(f"{what}: the hinge (y axis of CID {cid}) leaves the plane")
-            hx, hy = hinge[:2] / np.hypot(*hinge[:2])
-            o = frame.transform_node_to_local(bdf.coords[cid].origin)[:2]
-            for row_z, points in zip(z, (deck.grid.load_points, deck.grid.downwash_points),
+            normals = grid.normals[rows]
+            if rows.size and np.abs(normals @ hinge).max() > TOLERANCE:
+                box = int(deck.box_ids[rows[np.argmax(np.abs(normals @ hinge))]])
+                raise ValueError(
+                    f"{what}: the hinge (y axis of CID {cid}) leaves the plane of its box "
+                    f"{box}: the hinge must lie in the plane of the boxes it turns"
+                )
+            o = frame.transform_node_to_local(bdf.coords[cid].origin)
+            for row_z, points in zip(z, (grid.load_points_3d, grid.downwash_points_3d),
                                      strict=True):  # fmt: skip
-                r = points[rows] - o
-                row_z[rows] = hx * r[:, 1] - hy * r[:, 0]
-            slope[rows] = -hy
+                turned = np.cross(hinge, points[rows] - o)
+                row_z[rows] = np.einsum("ij,ij->i", turned, normals)
+            slope[rows] = -(grid.span_directions[rows] @ hinge)
         out[str(card.label)] = Modes.from_values(deck.grid, z[0], z[1], slope, (str(card.label),))
     return out

@@ -378,3 +378,22 @@ def test_against_the_independent_reference(case):
     got = _entry(case.r, case.n_r, case.q, case.n_s, case.lam, case.eps, case.omega_over_u,
                  case.mach)  # fmt: skip
     assert abs(got - case.a) <= 1e-5 * abs(case.a)
+
+
+def test_symmetric_motion_cannot_move_a_fin_on_the_plane(table):
+    """In symmetric motion a fin on the plane of symmetry carries no load; a downwash or a
+    mode that moves it sideways there is refused, naming the box and what to use."""
+    from houbolt_tables import AeroMatrix, Modes, generalized_aero_forces
+
+    half, _, (nw, nf, _) = _half_and_full(table, Symmetry.SYMMETRIC)
+    w = -half.normals[:, 2]
+    aero = AeroMatrix(half, table, mach=0.5, k=0.3, ref_chord=1.0)
+    assert np.abs(aero.solve(w)[nw : nw + nf]).max() == 0.0
+    w[nw] = 0.1
+    with pytest.raises(ValueError, match=f"at box {nw}, on surface 1 in the plane of symmetry"):
+        aero.solve(w)
+    sideways = Modes.from_displacement(
+        half, lambda x, y, z: np.column_stack([0 * x, 1 + 0 * x, 0 * x])
+    )
+    with pytest.raises(ValueError, match="antisymmetric"):
+        generalized_aero_forces(sideways, table, mach=0.5, k=0.3, ref_chord=1.0)

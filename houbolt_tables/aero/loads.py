@@ -16,6 +16,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from houbolt_tables import _validate
 from houbolt_tables.aero.modes import Modes, generalized_forces, whole_wing_default
+from houbolt_tables.aero.nonplanar_assembly import check_unloaded
 from houbolt_tables.aero.normalwash import normalwash_matrix
 from houbolt_tables.lookup.strip.table import KernelTable
 from houbolt_tables.surfaces.grid import BoxGrid
@@ -157,6 +158,7 @@ class AeroMatrix:
                 f"w/U has shape {w.shape}: it needs {self.grid.size} rows (one per box of the "
                 "grid), as (N,) or (N, m)"
             )
+        check_unloaded(self.grid, self.symmetry, w)
         return lu_solve(self._lu, w)
 
     def generalized_forces(

@@ -26,7 +26,38 @@ from numpy.typing import NDArray
 from houbolt_tables.surfaces.grid import BoxGrid
 from houbolt_tables.surfaces.symmetry import Symmetry
 
-__all__ = ["NonPlanarAssembly"]
+__all__ = ["NonPlanarAssembly", "check_unloaded", "unloaded"]
+
+
+def unloaded(grid: BoxGrid, symmetry: Symmetry) -> NDArray[np.bool_]:
+    """The boxes that carry no load in ``symmetry``'s motion: on a grid with a symmetry
+    plane in symmetric motion, those of surfaces on the plane (a fin at y = 0)."""
+    if symmetry is not Symmetry.SYMMETRIC or grid.planar:
+        return np.zeros(grid.size, dtype=bool)
+    on_plane = np.array([frame.on_symmetry_plane for frame in grid.frames])
+    return on_plane[grid.surface]
+
+
+def check_unloaded(grid: BoxGrid, symmetry: Symmetry, w_over_u: NDArray) -> None:
+    """ValueError if a downwash moves a surface that symmetric motion leaves unloaded.
+
+    A fin on the plane of symmetry has no normalwash in symmetric motion (its sideways
+    motion would be antisymmetric); its rows of the matrix are the identity's, so a
+    downwash there would come back as its pressure, a number without meaning.
+    """
+    boxes = unloaded(grid, symmetry)
+    if not boxes.any():
+        return
+    w = np.abs(np.asarray(w_over_u)).reshape(grid.size, -1)
+    worst = w[boxes].max()
+    if worst > 1e-9 * max(w.max(), 1e-300):
+        box = int(np.flatnonzero(boxes)[np.argmax(w[boxes].max(axis=1))])
+        raise ValueError(
+            f"w/U = {worst:.3g} at box {box}, on surface {grid.surface[box]} in the plane of "
+            "symmetry, in symmetric motion: symmetric motion cannot move a surface on the "
+            "plane sideways (its load and its image cancel); such a motion is "
+            "antisymmetric (antisymmetric=True, Symmetry.ANTISYMMETRIC modes)"
+        )
 
 
 class _Senders:

@@ -24,6 +24,7 @@ from numpy.typing import NDArray
 
 from houbolt_tables import _validate
 from houbolt_tables.aero.modes import Modes
+from houbolt_tables.aero.nonplanar_assembly import check_unloaded
 from houbolt_tables.aero.normalwash import MatrixAssembly
 from houbolt_tables.lookup.strip.table import KernelTable
 from houbolt_tables.surfaces.symmetry import Symmetry
@@ -84,6 +85,8 @@ def generalized_aero_forces(
     ks = _validate.frequencies(np.atleast_1d(_plain("k", k)), name="k")
     ref_chord = _validate.positive("ref_chord", ref_chord)
     antisymmetric = modes.symmetry is Symmetry.ANTISYMMETRIC
+    motion = np.hstack([modes.load_z, modes.downwash_z, modes.downwash_slope])
+    check_unloaded(modes.grid, modes.symmetry, motion)
     # The grid's geometry and the whole domain once; then one matrix at a time.
     assembly = MatrixAssembly(
         modes.grid, table, mach=machs, k=ks, ref_chord=ref_chord, antisymmetric=antisymmetric

@@ -311,10 +311,12 @@ def add_block(
     (0, rny, rnz)) for the boxes of the sending strips into ``out``.
 
     Sending strip s holds boxes strip_first[s] .. strip_first[s+1] - 1 in increasing x
-    (box_x: load x; box_coeff: eps / (8 pi) times the caller's factor; box_col: column),
-    its centre line at (strip_y, strip_z), normal (0, strip_ny, strip_nz), half-width
-    ``half`` (the span direction is normal cross x_hat... the line is symmetric, so only
-    its direction's sign is immaterial).
+    (box_x: load x; box_coeff: eps / (8 pi); box_col: column), its centre line at
+    (strip_y, strip_z) with normal n = (0, strip_ny, strip_nz) and half-width ``half``
+    along the span direction n cross x_hat (the lift is along n, whichever way the
+    surface's eta runs: a mirror image needs only its centre and normal mirrored).
+    Receivers take the rows ``rows`` of ``out`` (each row once: rows are independent, and
+    the loop over them runs on all cores).
     """
     beta2 = 1.0 - mach * mach
     beta = math.sqrt(beta2)

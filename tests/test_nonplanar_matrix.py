@@ -19,6 +19,7 @@ from houbolt_tables import (
     lift_coefficient,
     load_table,
     normalwash_matrix,
+    rigid_modes,
     side_force_coefficient,
     solve,
 )
@@ -397,3 +398,22 @@ def test_symmetric_motion_cannot_move_a_fin_on_the_plane(table):
     )
     with pytest.raises(ValueError, match="antisymmetric"):
         generalized_aero_forces(sideways, table, mach=0.5, k=0.3, ref_chord=1.0)
+
+
+@pytest.mark.parametrize("symmetry", [Symmetry.SYMMETRIC, Symmetry.ANTISYMMETRIC])
+def test_half_wing_with_dihedral_equals_the_full_span(table, symmetry):
+    """A wing with 7 deg of dihedral and a tail below it: the half grid's image (the port
+    half, another plane, by the non-planar kernel) gives the full span's starboard
+    pressures, in symmetric (heave) and antisymmetric (roll) motion."""
+    wing = Planform.trapezoid(1.0, 0.6, 2.0, sweep_le_deg=10.0, dihedral_deg=7.0)
+    tail = Planform.trapezoid(0.6, 0.5, 1.0, origin=(3.0, 0.0, -0.3))
+    half = BoxGrid.combine([wing.grid(4, 6, symmetry=symmetry), tail.grid(3, 3, symmetry=symmetry)])
+    full = BoxGrid.combine([wing.grid(4, 6), tail.grid(3, 3)])
+    motion = ("heave",) if symmetry is Symmetry.SYMMETRIC else ("roll",)
+    modes_full = rigid_modes(full, 0.5, motion)
+    dcp_full = solve(full, table, modes_full.downwash(0.4, 1.0)[:, 0], mach=0.6, k=0.4,
+                     ref_chord=1.0)  # fmt: skip
+    on = _starboard(full, half)
+    dcp_half = solve(half, table, modes_full.downwash(0.4, 1.0)[on, 0], mach=0.6, k=0.4,
+                     ref_chord=1.0)  # fmt: skip
+    np.testing.assert_allclose(dcp_half, dcp_full[on], rtol=0, atol=1e-9 * np.abs(dcp_full).max())

@@ -32,7 +32,7 @@ __all__ = ["NonPlanarAssembly", "check_unloaded", "unloaded"]
 def unloaded(grid: BoxGrid, symmetry: Symmetry) -> NDArray[np.bool_]:
     """The boxes that carry no load in ``symmetry``'s motion: on a grid with a symmetry
     plane in symmetric motion, those of surfaces on the plane (a fin at y = 0)."""
-    if symmetry is not Symmetry.SYMMETRIC or grid.planar:
+    if symmetry is not Symmetry.SYMMETRIC or not grid.symmetric or grid.planar:
         return np.zeros(grid.size, dtype=bool)
     on_plane = np.array([frame.on_symmetry_plane for frame in grid.frames])
     return on_plane[grid.surface]
@@ -112,13 +112,17 @@ class NonPlanarAssembly:
         self._grid = grid
         self._ref_chord = ref_chord
         sign = -1.0 if antisymmetric or grid.symmetry is Symmetry.ANTISYMMETRIC else 1.0
-        self._sign = sign
         groups = [np.flatnonzero(grid.surface == f) for f in range(len(grid.frames))]
-        self._groups = groups
+        # In symmetric motion a surface on the plane of symmetry is its own image with the
+        # normal reversed: its loads cancel, and so does every symmetric load's normalwash
+        # on it, so none of its entries is built.
+        self._unloaded = unloaded(grid, Symmetry.SYMMETRIC if sign > 0 else Symmetry.NONE)
+        idle = [bool(self._unloaded[boxes[0]]) for boxes in groups]
         self._blocks = []  # (boxes, factor, assembly) of each plane's own block
         self._pairs = []  # (receivers, senders, sign) for the compiled kernel
-        self._unloaded = np.zeros(grid.size, dtype=bool)
         for f, (frame, boxes) in enumerate(zip(grid.frames, groups, strict=True)):
+            if idle[f]:
+                continue
             image_by_table = grid.symmetric and frame.horizontal
             sub = BoxGrid(
                 load_points=grid.load_points[boxes],
@@ -129,13 +133,12 @@ class NonPlanarAssembly:
                 strip_width=grid.strip_width,
                 symmetry=grid.symmetry if image_by_table else Symmetry.NONE,
             )
-            factor = 1.0
-            if grid.symmetric and frame.on_symmetry_plane:
-                factor = 1.0 - sign  # the image is the same box with its normal reversed
-                if factor == 0.0:
-                    self._unloaded[boxes] = True
+            # A fin on the plane in antisymmetric motion: its image doubles it.
+            factor = 2.0 if grid.symmetric and frame.on_symmetry_plane else 1.0
             self._blocks.append((boxes, factor, planar(sub, image_by_table and sign < 0)))
             for g, others in enumerate(groups):
+                if idle[g]:
+                    continue
                 if g != f:
                     self._pairs.append((boxes, _Senders(grid, others, False), 1.0))
                 mirrored_elsewhere = not (frame.horizontal or frame.on_symmetry_plane)
@@ -166,7 +169,5 @@ class NonPlanarAssembly:
                 nonplanar.SPAN_NODES, nonplanar.SPAN_WEIGHTS, nonplanar.SPAN_ORDERS,
                 nonplanar.NODES, nonplanar.WEIGHTS,
             )  # fmt: skip
-        if self._unloaded.any():
-            out[self._unloaded, :] = 0.0
-            out[:, self._unloaded] = 0.0
-            out[self._unloaded, self._unloaded] = 1.0
+        # The unloaded boxes' rows and columns are the identity's (the rest is still 0).
+        out[self._unloaded, self._unloaded] = 1.0

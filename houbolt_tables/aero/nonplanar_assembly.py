@@ -124,15 +124,7 @@ class NonPlanarAssembly:
             if idle[f]:
                 continue
             image_by_table = grid.symmetric and frame.horizontal
-            sub = BoxGrid(
-                load_points=grid.load_points[boxes],
-                downwash_points=grid.downwash_points[boxes],
-                areas=grid.areas[boxes],
-                chords=grid.chords[boxes],
-                strip=grid.strip[boxes],
-                strip_width=grid.strip_width,
-                symmetry=grid.symmetry if image_by_table else Symmetry.NONE,
-            )
+            sub = grid.in_plane(boxes, grid.symmetry if image_by_table else Symmetry.NONE)
             # A fin on the plane in antisymmetric motion: its image doubles it.
             factor = 2.0 if grid.symmetric and frame.on_symmetry_plane else 1.0
             self._blocks.append((boxes, factor, planar(sub, image_by_table and sign < 0)))

@@ -298,6 +298,22 @@ class BoxGrid:
         )
         return aerogrid(self)
 
+    def in_plane(
+        self, boxes: NDArray[np.integer], symmetry: Symmetry | int = Symmetry.NONE
+    ) -> BoxGrid:
+        """The boxes ``boxes`` (indices, all of one frame) as a planar grid of their own in
+        their plane's coordinates (x, eta) on the default frame: what Scheme I's table
+        and the splines work on."""
+        return BoxGrid(
+            load_points=self.load_points[boxes],
+            downwash_points=self.downwash_points[boxes],
+            areas=self.areas[boxes],
+            chords=self.chords[boxes],
+            strip=self.strip[boxes],
+            strip_width=self.strip_width,
+            symmetry=symmetry,
+        )
+
     def translated(self, dx: float) -> BoxGrid:
         """The same grid moved downstream by ``dx`` (to place a tail behind a wing)."""
         shift = np.array([dx, 0.0])

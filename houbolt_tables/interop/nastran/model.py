@@ -472,7 +472,7 @@ def _spline(deck: Deck, eid: int, card: Any) -> DeckSpline:
     setg = int(card.setg if isinstance(card.setg, int | np.integer) else card.setg.sid)
     ids = _set_ids(deck, setg, what)
     points = panel.in_plane(_positions(deck.bdf, ids, deck.acsid, what))
-    boxes = _plane_grid(deck.grid, rows)
+    boxes = deck.grid.in_plane(rows)  # the plane the splines interpolate in
     if card.type == "SPLINE1":
         method = str(getattr(card, "method", "IPS") or "IPS").upper()
         if method not in ("IPS", "TPS"):
@@ -502,19 +502,6 @@ def _spline(deck: Deck, eid: int, card: Any) -> DeckSpline:
     order = np.argsort(stations[:, 1], kind="stable")
     spline = Spline.beam(stations, boxes)
     return DeckSpline(eid, "SPLINE2", tuple(ids), rows, spline, along, order, panel.frame)
-
-
-def _plane_grid(grid: BoxGrid, rows: NDArray[np.int64]) -> BoxGrid:
-    """The boxes ``rows`` of one panel as a grid of their own, in their plane's coordinates
-    (x, eta) on the default frame: the plane the splines interpolate in."""
-    return BoxGrid(
-        load_points=grid.load_points[rows],
-        downwash_points=grid.downwash_points[rows],
-        areas=grid.areas[rows],
-        chords=grid.chords[rows],
-        strip=grid.strip[rows],
-        strip_width=grid.strip_width,
-    )
 
 
 def _controls(deck: Deck) -> dict[str, Modes]:

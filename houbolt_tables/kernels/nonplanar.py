@@ -183,55 +183,6 @@ def _increment(i0, j0, u1, k1, r1, big_r, mach, beta2, t1, t2, phase):
 
 
 @numba.njit(cache=True, inline="always")
-def _ray(px, py, pz, ax, ay, az):
-    """Velocity at p of a unit vortex from a along +x to infinity, times 4 pi."""
-    rx, ry, rz = px - ax, py - ay, pz - az
-    h2 = ry * ry + rz * rz
-    r = math.sqrt(rx * rx + h2)
-    f = (1.0 + rx / r) / h2
-    # x_hat cross r = (0, -rz, ry)
-    return 0.0, -rz * f, ry * f
-
-
-@numba.njit(cache=True, inline="always")
-def _segment(px, py, pz, ax, ay, az, bx, by, bz):
-    """Velocity at p of a unit vortex segment a -> b, times 4 pi."""
-    r1x, r1y, r1z = px - ax, py - ay, pz - az
-    r2x, r2y, r2z = px - bx, py - by, pz - bz
-    cx = r1y * r2z - r1z * r2y
-    cy = r1z * r2x - r1x * r2z
-    cz = r1x * r2y - r1y * r2x
-    c2 = cx * cx + cy * cy + cz * cz
-    n1 = math.sqrt(r1x * r1x + r1y * r1y + r1z * r1z)
-    n2 = math.sqrt(r2x * r2x + r2y * r2y + r2z * r2z)
-    r0x, r0y, r0z = bx - ax, by - ay, bz - az
-    f = r0x * (r1x / n1 - r2x / n2) + r0y * (r1y / n1 - r2y / n2) + r0z * (r1z / n1 - r2z / n2)
-    f /= c2
-    return cx * f, cy * f, cz * f
-
-
-@numba.njit(cache=True, inline="always")
-def horseshoe(px, py, pz, nrx, nry, nrz, qx, qy, qz, nsy, nsz, half, beta):
-    """Normalwash per unit circulation, times 4 pi, of the steady line load at q (normal
-    (0, nsy, nsz), half-width ``half``) at p (normal n_r), in Prandtl-Glauert coordinates
-    (x / beta): the bound leg along n_s cross x_hat (so that the lift is along n_s), the
-    trailing legs from its ends to x = +infinity."""
-    # b = n_s x x_hat = (0, nsz, -nsy)
-    ay, az = qy - half * nsz, qz + half * nsy
-    by, bz = qy + half * nsz, qz - half * nsy
-    px = px / beta
-    qx = qx / beta
-    u1 = _ray(px, py, pz, qx, ay, az)
-    u2 = _segment(px, py, pz, qx, ay, az, qx, by, bz)
-    u3 = _ray(px, py, pz, qx, by, bz)
-    return (
-        nrx * (u2[0] + u3[0] - u1[0])
-        + nry * (u2[1] + u3[1] - u1[1])
-        + nrz * (u2[2] + u3[2] - u1[2])
-    )
-
-
-@numba.njit(cache=True, inline="always")
 def _span_order(distance, half):
     """Row of the spanwise Gauss rule for a receiver ``distance`` from a line of
     half-width ``half`` (in the spanwise plane), at least a fifth of the half-width

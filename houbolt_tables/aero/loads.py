@@ -235,6 +235,11 @@ def _area(grid: BoxGrid, ref_area: float | None) -> float:
     return _validate.positive("ref_area", ref_area)
 
 
+def _integral(grid: BoxGrid, weights: NDArray, dcp: NDArray, ref_area: float | None) -> NDArray:
+    """``sum(weights dCp) / ref_area`` over the grid (doubled with a symmetry plane)."""
+    return _whole(grid) * np.tensordot(weights, dcp, axes=(0, 0)) / _area(grid, ref_area)
+
+
 def _pressures(grid: BoxGrid, dcp: ArrayLike) -> NDArray:
     dcp = np.asarray(dcp)
     if dcp.ndim == 0 or dcp.shape[0] != grid.size:
@@ -252,9 +257,7 @@ def lift_coefficient(grid: BoxGrid, dcp: ArrayLike, ref_area: float | None = Non
     the boxes (both halves for a grid with a symmetry plane; per unit span, the chord, for
     an airfoil).
     """
-    dcp = _pressures(grid, dcp)
-    weights = grid.areas * grid.normals[:, 2]
-    return _whole(grid) * np.tensordot(weights, dcp, axes=(0, 0)) / _area(grid, ref_area)
+    return _integral(grid, grid.areas * grid.normals[:, 2], _pressures(grid, dcp), ref_area)
 
 
 def side_force_coefficient(grid: BoxGrid, dcp: ArrayLike, ref_area: float | None = None) -> NDArray:
@@ -265,9 +268,7 @@ def side_force_coefficient(grid: BoxGrid, dcp: ArrayLike, ref_area: float | None
     symmetric motion the halves' side forces cancel, and this is twice the starboard
     half's.
     """
-    dcp = _pressures(grid, dcp)
-    weights = grid.areas * grid.normals[:, 1]
-    return _whole(grid) * np.tensordot(weights, dcp, axes=(0, 0)) / _area(grid, ref_area)
+    return _integral(grid, grid.areas * grid.normals[:, 1], _pressures(grid, dcp), ref_area)
 
 
 def moment_coefficient(
@@ -316,11 +317,7 @@ def moment_coefficient(
         raise ValueError(f"x_axis must be finite, got {x_axis!r}")
     # Loads act along the normals: only their z part pitches (a fin's does not).
     arm = (x_axis - grid.load_points[:, 0]) * grid.normals[:, 2]
-    return (
-        _whole(grid)
-        * np.tensordot(grid.areas * arm, dcp, axes=(0, 0))
-        / (_area(grid, ref_area) * ref_chord)
-    )
+    return _integral(grid, grid.areas * arm, dcp, ref_area) / ref_chord
 
 
 def span_loading(grid: BoxGrid, dcp: ArrayLike) -> tuple[NDArray, NDArray]:

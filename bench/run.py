@@ -360,6 +360,48 @@ def _nonplanar(table) -> dict:
     return out
 
 
+def _reach(table) -> dict:
+    """Beyond the table (docs/theory.md §13): half grids of 8 x S boxes (S = 32 .. 128
+    strips, whose images reach 2S - 1 strips, beyond the table's 64 from S = 33) on the
+    uniform and the swept wing at M = 0.5, k = 0.5 (best of two); and the 1,600-box swept
+    half grid of the sweep at kappa below the table's EXACT_BELOW (exact throughout)
+    against the same at k = 0.5."""
+    from houbolt_tables import Planform, normalwash_matrix
+    from houbolt_tables.lookup.strip.table import EXACT_BELOW
+
+    out: dict = {"mach": 0.5, "k": 0.5}
+    for name, (description, shape) in WINGS.items():
+        rows = []
+        for strips in (32, 64, 128):
+            grid = Planform.trapezoid(*shape).grid(8, strips, symmetric=True)
+
+            def ours(grid=grid):
+                return normalwash_matrix(grid, table, mach=0.5, k=0.5, ref_chord=1.0)
+
+            ours()  # compiled code loaded
+            seconds = min(_timed(ours)[0] for _ in range(2))
+            rows.append({"strips_per_half": strips, "boxes": grid.size, "seconds": seconds})
+        out[name] = {"wing": description, "sizes": rows}
+    grid = Planform.trapezoid(*WINGS["swept"][1]).grid(50, 32, symmetric=True)
+    low_k = 0.5 * EXACT_BELOW / (2 * grid.strip_width)  # kappa = EXACT_BELOW / 2
+    timings = {}
+    for label, k in (("tabulated", 0.5), ("exact_below", low_k)):
+
+        def matrix(k=k):
+            return normalwash_matrix(grid, table, mach=0.5, k=k, ref_chord=1.0)
+
+        matrix()
+        timings[label] = min(_timed(matrix)[0] for _ in range(2))
+    out["low_frequency"] = {
+        "boxes": grid.size,
+        "k": low_k,
+        "kappa": 0.5 * EXACT_BELOW,
+        "exact_seconds": timings["exact_below"],
+        "tabulated_seconds_at_k_0.5": timings["tabulated"],
+    }
+    return out
+
+
 def _build(spec: TableSpec, folder: Path, jobs: int) -> tuple[dict, Path]:
     chunks = spec.chunks()
     rng = np.random.default_rng(0)  # a fixed sample over every n and kappa block
@@ -406,6 +448,7 @@ def main() -> None:
             results["assembly"] = _assembly(table, 3600 if args.full else 1600)
             results["sweep"] = _sweep(table)
             results["nonplanar"] = _nonplanar(table)
+            results["reach"] = _reach(table)
     Path(args.out).write_text(json.dumps(results, indent=2) + "\n")
     print(json.dumps(results, indent=2))
 

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 from houbolt_tables import load_table
+from houbolt_tables.lookup.strip.table import EXACT_BELOW
 
 
 def random_points(spec, count: int, seed: int, *, bridge: bool = False):
@@ -18,7 +19,8 @@ def random_points(spec, count: int, seed: int, *, bridge: bool = False):
         x = np.exp(rng.uniform(np.log(spec.x_min), np.log(spec.x_max), count))
         x *= rng.choice([-1.0, 1.0], count)
         n = rng.integers(0, spec.n_max + 1, count)
-    kappa = spec.kappa_max * rng.uniform(0, 1, count) ** 2
+    # Above EXACT_BELOW: below it lookups take the exact kernel (tests/test_reach.py).
+    kappa = EXACT_BELOW + (spec.kappa_max - EXACT_BELOW) * rng.uniform(0, 1, count) ** 2
     mach = rng.uniform(0, spec.mach_max, count)
     return x, n.astype(np.int64), kappa, mach
 
@@ -74,8 +76,8 @@ def test_shared_frequency_plane_path_agrees(ci_table, ci_spec):
         ("kappa", np.inf, "kappa must be finite"),
         ("kappa", -0.1, "kappa must be >= 0"),
         ("mach", 1.0, "mach must satisfy 0 <= mach < 1"),
-        ("mach", 0.95, "mach outside the table's domain"),
-        ("n", 400, "|n| outside the table's domain"),
+        ("mach", 0.96, "mach outside the table's domain"),
+        ("n", 2000, "|n| outside the table's domain"),
     ],
 )
 def test_compiled_gate_refuses_with_the_checks_message(shipped, arg, value, words):

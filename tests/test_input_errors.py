@@ -314,9 +314,9 @@ def test_mach_above_the_table_errs_before_any_warning(table):
     with warnings.catch_warnings(record=True) as record:
         warnings.simplefilter("always")
         with pytest.raises(
-            ValueError, match=re.escape("mach 0.95 is above the table's 0.9: use M <= 0.9")
+            ValueError, match=re.escape("mach 0.96 is above the table's 0.95: use M <= 0.95")
         ):
-            normalwash_matrix(coarse, table, mach=0.95, k=0.6, ref_chord=1.0)
+            normalwash_matrix(coarse, table, mach=0.96, k=0.6, ref_chord=1.0)
         with pytest.raises(ValueError, match=r"mach 0.95 is above the 2-D table's 0.9"):
             normalwash_matrix(Airfoil(1.0).grid(2), table, mach=0.95, k=0.6, ref_chord=1.0)
     assert record == []
@@ -324,8 +324,8 @@ def test_mach_above_the_table_errs_before_any_warning(table):
     # the vortex lattice of panelaero on the same boxes is the independent reference.
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        steady = normalwash_matrix(coarse, table, mach=0.95, k=0.0, ref_chord=1.0)
-    vlm = panelaero.normalwash_matrix(coarse, mach=0.95, k=0.0, ref_chord=1.0)
+        steady = normalwash_matrix(coarse, table, mach=0.97, k=0.0, ref_chord=1.0)
+    vlm = panelaero.normalwash_matrix(coarse, mach=0.97, k=0.0, ref_chord=1.0)
     assert np.abs(steady - vlm).max() <= 1e-10 * np.abs(vlm).max()
 
 
@@ -355,71 +355,64 @@ def test_airfoil_k_beyond_the_2d_table(table):
 
 @pytest.mark.parametrize("symmetric", [True, False])
 def test_too_many_strips_says_how_many_fit(table, symmetric):
-    """33 strips per half need offsets up to 65 (through the images, or across the full
-    span); the shipped table's 64 allows 32 per half, which then builds."""
+    """513 strips per half need offsets up to 1025 (through the images, or across the full
+    span); the reach of 1024 strips allows 512 per half. Refused before any lookup."""
     kind = "a half grid of S strips" if symmetric else "a full-span grid of S strips per side"
     with pytest.raises(
         ValueError,
-        match=rf"spans 65 strips, more than the table's 64: {kind}"
-        r".*2S - 1.*at most 32 spanwise strips per half",
+        match=rf"spans 1025 strips, more than the table's 1024 .*: {kind}"
+        r".*2S - 1.*at most 512 spanwise strips per half",
     ):
         normalwash_matrix(
-            Planform.rectangle(1.0, 8.25).grid(2, 33, symmetric=symmetric),
+            Planform.rectangle(1.0, 128.25).grid(1, 513, symmetric=symmetric),
             table,
             mach=0.5,
             k=0.1,
             ref_chord=1.0,
         )
-    normalwash_matrix(
-        Planform.rectangle(1.0, 8.0).grid(2, 32, symmetric=symmetric),
-        table,
-        mach=0.5,
-        k=0.1,
-        ref_chord=1.0,
-    )
 
 
-def test_limits_come_from_the_table(ci_table):
-    """The small CI table (|n| <= 3, M <= 0.6, kappa <= 1): its bounds in the messages."""
-    grid = Planform.rectangle(1.0, 1.0).grid(2, 3, symmetric=True)
-    with pytest.raises(ValueError, match=r"more than the table's 3.*at most 2 spanwise strips"):
-        normalwash_matrix(grid, ci_table, mach=0.5, k=0.3, ref_chord=1.0)
-    small = Planform.rectangle(1.0, 1.0).grid(2, 2, symmetric=True)
-    with pytest.raises(ValueError, match=r"mach 0.7 is above the table's 0.6"):
-        normalwash_matrix(small, ci_table, mach=0.7, k=0.3, ref_chord=1.0)
-    normalwash_matrix(small, ci_table, mach=0.6, k=0.3, ref_chord=1.0)
+def test_beyond_a_small_table_the_exact_kernel(ci_table, table):
+    """The small CI table (|n| <= 3, M <= 0.6, kappa <= 1.2) reaches as far as any table:
+    beyond its strips and its Mach numbers the exact kernel answers, and the matrix is the
+    shipped table's to the tables' accuracy."""
+    grid = Planform.rectangle(1.0, 1.0).grid(3, 3, symmetric=True)
+    for mach in (0.5, 0.7):
+        small = normalwash_matrix(grid, ci_table, mach=mach, k=0.3, ref_chord=1.0)
+        shipped = normalwash_matrix(grid, table, mach=mach, k=0.3, ref_chord=1.0)
+        assert np.abs(small - shipped).max() <= 1e-5 * np.abs(shipped).max()
 
 
 def test_reduced_frequency_above_the_table(table):
     grid = Planform.rectangle(1.0, 2.0).grid(4, 8)  # strips 0.25 wide: kappa = k / 2
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")  # coarse at k = 4: beside the point here
+        warnings.simplefilter("ignore")  # coarse at k = 8: beside the point here
         with pytest.raises(
             ValueError,
-            match=r"k = 5 gives .* 2.5 .*above the table's 2: use "
-            r"k <= 4 on this grid, narrower strips \(width <= 0.2\)",
+            match=r"k = 10 gives .* 5 .*above the table's 4: use "
+            r"k <= 8 on this grid, narrower strips \(width <= 0.2\)",
         ):
-            normalwash_matrix(grid, table, mach=0.5, k=5.0, ref_chord=1.0)
-        normalwash_matrix(grid, table, mach=0.5, k=4.0, ref_chord=1.0)
+            normalwash_matrix(grid, table, mach=0.5, k=10.0, ref_chord=1.0)
+        normalwash_matrix(grid, table, mach=0.5, k=8.0, ref_chord=1.0)
         narrower = Planform.rectangle(1.0, 2.0).grid(4, 10)  # strips 0.2 wide
-        normalwash_matrix(narrower, table, mach=0.5, k=5.0, ref_chord=1.0)
+        normalwash_matrix(narrower, table, mach=0.5, k=10.0, ref_chord=1.0)
 
 
 def test_offset_above_the_table_says_how_wide_the_strips_must_be(table):
-    """A 20-long chord in 4 boxes: downwash 17.5 behind the first load point; the
-    table's |X| <= 64 needs strips at least 17.5 / 64 = 0.273 wide."""
+    """A 320-long chord in 4 boxes: downwash 280 behind the first load point; the
+    reach's |X| <= 1024 needs strips at least 280 / 1024 = 0.273 wide."""
     with pytest.raises(
         ValueError,
-        match=r"offset is 70 strip widths \(17.5 long\).*"
+        match=r"offset is 1.12e\+03 strip widths \(280 long\).*"
         r"fewer spanwise strips \(strip width >= 0.273\)",
     ):
         normalwash_matrix(
-            Planform.rectangle(20.0, 0.25).grid(4, 1), table, mach=0.5, k=0.01, ref_chord=20.0
+            Planform.rectangle(320.0, 0.25).grid(4, 1), table, mach=0.5, k=0.01, ref_chord=320.0
         )
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         normalwash_matrix(
-            Planform.rectangle(20.0, 0.28).grid(4, 1), table, mach=0.5, k=0.01, ref_chord=20.0
+            Planform.rectangle(320.0, 0.28).grid(4, 1), table, mach=0.5, k=0.01, ref_chord=320.0
         )
 
 

@@ -120,7 +120,7 @@ def test_grid_outside_the_table_says_what_to_change(table):
     normalwash_matrix(
         Planform.rectangle(1.0, 1.0).grid(60, 6), table, mach=0.5, k=0.5, ref_chord=1.0
     )
-    many = Planform.rectangle(1.0, 10.0).grid(2, 40)  # 80 strips full span
+    many = Planform.rectangle(1.0, 10.0).grid(1, 513)  # 1026 strips full span
     with pytest.raises(ValueError, match="strips"):
         normalwash_matrix(many, table, mach=0.5, k=0.1, ref_chord=1.0)
     with pytest.raises(ValueError, match="mach"):

@@ -36,7 +36,7 @@ def test_found_and_matches_manifest(table):
 
 def test_domain_is_the_default_spec(table):
     spec = TableSpec.default()
-    assert table.domain == {
+    assert table.tabulated == {
         "x": (spec.x_min, spec.x_max),
         "n": (0.0, float(spec.n_max)),
         "kappa": (0.0, spec.kappa_max),

@@ -82,7 +82,7 @@ def test_rewriting_a_read_table_changes_nothing(ci_table_path, tmp_path):
 def test_version_and_domain(ci_table, ci_spec):
     assert isinstance(ci_table, KernelTable)
     assert ci_table.version == ci_spec.version
-    dom = ci_table.domain
+    dom = ci_table.tabulated
     assert set(dom) == {"x", "n", "kappa", "mach", "x_bridge"}
     expected = {
         "x": (ci_spec.x_min, ci_spec.x_max),

@@ -17,6 +17,7 @@ import pytest
 from table_helpers import domain_nodes
 
 from houbolt_tables import load_table
+from houbolt_tables.kernels.strip import REACH
 from tablegen import kernel
 
 # One float32 rounding: |fl(v) - v| <= 2^-24 |v| for each of Re T and Im T.
@@ -211,11 +212,22 @@ GOOD = {"x": 1.3, "n": 0, "kappa": 0.4, "mach": 0.3}
 
 
 def spec_bounds(spec) -> dict[str, tuple[float, float]]:
+    """The bounds the spec tabulates."""
     return {
         "x": (spec.x_min, spec.x_max),
         "n": (0, spec.n_max),
         "kappa": (0.0, spec.kappa_max),
         "mach": (0.0, spec.mach_max),
+    }
+
+
+def reach_bounds(spec) -> dict[str, tuple[float, float]]:
+    """The bounds lookups reach, the tabulated ones and beyond them the exact kernel's."""
+    return {
+        "x": (spec.x_min, REACH["x"]),
+        "n": (0, REACH["n"]),
+        "kappa": (0.0, REACH["kappa"]),
+        "mach": (0.0, REACH["mach"]),
     }
 
 
@@ -240,18 +252,18 @@ def test_domain_bounds_are_inside(ci_table, ci_spec):
     [
         ("x", 0.05, "|x|", ("lo", "hi")),
         ("x", -0.09, "|x|", ("lo", "hi")),
-        ("x", 8.5, "|x|", ("lo", "hi")),
-        ("x", [-1.0, -9.0], "|x|", ("lo", "hi")),
-        ("n", 4, "|n|", ("lo", "hi")),
-        ("n", [1, -4], "|n|", ("lo", "hi")),
-        ("kappa", 1.2, "kappa", ("lo", "hi")),
+        ("x", 1100.0, "|x|", ("lo", "hi")),
+        ("x", [-1.0, -1100.0], "|x|", ("lo", "hi")),
+        ("n", 1025, "|n|", ("lo", "hi")),
+        ("n", [1, -1025], "|n|", ("lo", "hi")),
+        ("kappa", 4.2, "kappa", ("lo", "hi")),
         ("kappa", -0.1, "kappa", ("lo",)),  # below the domain is below kappa = 0 too
-        ("mach", 0.65, "mach", ("lo", "hi")),
+        ("mach", 0.96, "mach", ("lo", "hi")),
         ("mach", -0.1, "mach", ("lo",)),  # likewise below M = 0
     ],
 )
 def test_outside_domain_names_axis_and_bounds(ci_table, ci_spec, arg, value, axis, shows):
-    lo, hi = spec_bounds(ci_spec)[arg]
+    lo, hi = reach_bounds(ci_spec)[arg]
     with pytest.raises(ValueError) as info:
         ci_table.kbar(**{**GOOD, arg: value})
     message = str(info.value)

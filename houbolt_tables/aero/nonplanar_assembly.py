@@ -158,8 +158,8 @@ class NonPlanarAssembly:
                 out, rows, rx[rows], ry[rows], rz[rows], rny[rows], rnz[rows],
                 s.first, s.y, s.z, s.ny, s.nz, s.x, s.coeff, s.col,
                 0.5 * self._grid.strip_width, omega_over_u, float(mach), sign,
-                nonplanar.SPAN_NODES, nonplanar.SPAN_WEIGHTS, nonplanar.SPAN_ORDERS,
-                nonplanar.NODES, nonplanar.WEIGHTS,
+                nonplanar.NO_COVER, nonplanar.SPAN_NODES, nonplanar.SPAN_WEIGHTS,
+                nonplanar.SPAN_ORDERS, nonplanar.NODES, nonplanar.WEIGHTS,
             )  # fmt: skip
         # The unloaded boxes' rows and columns are the identity's (the rest is still 0).
         out[self._unloaded, self._unloaded] = 1.0

@@ -144,10 +144,10 @@ def _check_domain(
         else:
             how = "a full-span grid of S strips per side spans offsets up to 2S - 1"
         raise ValueError(
-            f"the grid spans {n_max} strips, more than the table's {n_hi:g}: {how}, "
-            f"so this table allows at most {per_half} spanwise strips per half; use fewer "
-            "spanwise strips (wider strips) or a larger table (docs/tables.md, section 5: "
-            "n_max)"
+            f"the grid spans {n_max} strips, more than the table's {n_hi:g} (its own strips "
+            f"and, beyond them, the exact kernel's, docs/theory.md section 13): {how}, so "
+            f"this table allows at most {per_half} spanwise strips per half; use fewer "
+            "spanwise strips (wider strips)"
         )
     lo, hi = dom["x"]
     slack = domain_slack(lo, hi)
@@ -170,7 +170,7 @@ def _check_domain(
         raise ValueError(
             f"a chordwise offset is {x_max:.3g} strip widths ({x_max * lam:.3g} long), "
             f"above the table's bound {hi:g}: use fewer spanwise strips (strip width >= "
-            f"{x_max * lam / hi:.3g}) or a larger table (docs/tables.md, section 5: x_max)"
+            f"{x_max * lam / hi:.3g})"
         )
     k_hi = dom["kappa"][1]
     kappa = 2.0 * ks.max() * lam / ref_chord

@@ -46,6 +46,8 @@ for _row, _order in enumerate(_SPAN_ORDERS):
     SPAN_NODES[_row, :_order], SPAN_WEIGHTS[_row, :_order] = np.polynomial.legendre.leggauss(_order)
 SPAN_ORDERS = np.array(_SPAN_ORDERS, dtype=np.int64)
 LANDAHL_SIGN = -1.0
+#: ``cover`` of :func:`add_block` that leaves out no pair.
+NO_COVER = np.array([1.0, -1.0, 0.0])
 # Integrands below exp(-_CUT) of their scale are dropped (1e-17).
 _CUT = 40.0
 
@@ -183,6 +185,28 @@ def _increment(i0, j0, u1, k1, r1, big_r, mach, beta2, t1, t2, phase):
 
 
 @numba.njit(cache=True, inline="always")
+def _sheet_residual(i0_zero, i0_far, u1, k1, r1, big_r, mach, t1, x0, omega_over_u):
+    """:func:`_increment` less the wake's doublet line, for a receiver in the sender's
+    plane (T2 = 0) and downstream of it (u1 < 0), without cancellation as r1 -> 0.
+
+    There ``I1 = g e^{-i k1 u1} - i k1 I0`` is 2 less terms of order r1^2 and k1, as a
+    difference of terms of order 1, whose rounding the 1/r1^2 would magnify. With
+    ``g = 2 - h``, ``h(u) = g(-u)``, integrated from u1 to 0 in closed form:
+    ``I1 - 2 = -h(u1) e^{-i k1 u1} + i k1 (conj(I0(0) - I0(-u1)) - I0(0))``, whose terms
+    are each small (``i0_zero``, ``i0_far``: I0 at 0 and at -u1).
+    """
+    c = math.sqrt(1.0 + u1 * u1)
+    h1 = _g(-u1, c)
+    ph = -k1 * u1
+    e1 = complex(math.cos(ph), math.sin(ph))
+    d = (i0_zero - i0_far).conjugate() - i0_zero
+    wp = -omega_over_u * x0
+    phase = complex(math.cos(wp), math.sin(wp))
+    mr = mach * r1 / big_r
+    return t1 * (phase * (h1 * e1 - 1j * k1 * d - mr * e1 / c) - h1 + mr / c) / (r1 * r1)
+
+
+@numba.njit(cache=True, inline="always")
 def _span_order(distance, half):
     """Row of the spanwise Gauss rule for a receiver ``distance`` from a line of
     half-width ``half`` (in the spanwise plane), at least a fifth of the half-width
@@ -256,7 +280,8 @@ def span_rule(
 def add_block(
     out, rows, rx, ry, rz, rny, rnz,
     strip_first, strip_y, strip_z, strip_ny, strip_nz, box_x, box_coeff, box_col,
-    half, omega_over_u, mach, sign, span_nodes, span_weights, span_orders, nodes, weights,
+    half, omega_over_u, mach, sign, cover, span_nodes, span_weights, span_orders, nodes,
+    weights,
 ):  # fmt: skip
     """Add ``sign`` times the non-planar entries of every receiver (rows, at r with normal
     (0, rny, rnz)) for the boxes of the sending strips into ``out``.
@@ -268,111 +293,187 @@ def add_block(
     surface's eta runs: a mirror image needs only its centre and normal mirrored).
     Receivers take the rows ``rows`` of ``out`` (each row once: rows are independent, and
     the loop over them runs on all cores).
+
+    ``cover`` = (lambda, n, X): in one plane, the pairs whose strip offset is at most n
+    and whose |X| = |x_r - x_box| / lambda is at most X are left out (the table's, which
+    the caller fills); n < 0 leaves out none.
     """
     beta2 = 1.0 - mach * mach
-    beta = math.sqrt(beta2)
     n_strips = strip_first.size - 1
+    for ii in numba.prange(rows.size):
+        t_nodes = np.empty(32 * nodes.size)
+        t_weights = np.empty(32 * nodes.size)
+        row = out[rows[ii]]
+        for s in range(n_strips):
+            add_strip(
+                row, rx[ii], ry[ii], rz[ii], rny[ii], rnz[ii], strip_first[s],
+                strip_first[s + 1], strip_y[s], strip_z[s], strip_ny[s], strip_nz[s], box_x,
+                box_coeff, box_col, half, omega_over_u, mach, beta2, sign, cover, span_nodes,
+                span_weights, span_orders, nodes, weights, t_nodes, t_weights,
+            )  # fmt: skip
+
+
+@numba.njit(cache=True, inline="always")
+def _factor(j, px, box_x, box_coeff, sign, covered_strip, lam, x_cover):
+    """Box j's factor in :func:`add_strip`: zero for a pair the table covers."""
+    if covered_strip and abs(px - box_x[j]) / lam <= x_cover:
+        return 0.0
+    return sign * box_coeff[j]
+
+
+@numba.njit(cache=True)
+def add_strip(
+    row, px, py, pz, nry, nrz, first, last, qy, qz, nsy, nsz, box_x, box_coeff, box_col,
+    half, omega_over_u, mach, beta2, sign, cover, span_nodes, span_weights, span_orders,
+    nodes, weights, t_nodes, t_weights,
+):  # fmt: skip
+    """Add ``sign`` times the entries of one receiver (at p, normal (0, nry, nrz)) for the
+    boxes ``first`` .. ``last`` - 1 of one sending strip (centre line (qy, qz), normal
+    (0, nsy, nsz)) into ``row[box_col[j]]``: the body of :func:`add_block` (arguments as
+    there; ``t_nodes``, ``t_weights`` scratch for :func:`span_rule`)."""
+    lam, n_cover, x_cover = cover[0], cover[1], cover[2]
+    covered_strip = n_cover >= 0.0 and abs(py - qy) <= (n_cover + 0.5) * lam
+    if covered_strip:
+        ends = max(abs(px - box_x[first]), abs(px - box_x[last - 1])) / lam
+        if ends <= x_cover:
+            return
+    beta = math.sqrt(beta2)
     # The fastest the kernel's phase turns along a line: the upstream acoustic wave,
     # omega / (U (1 - M)) per unit length.
     rate = omega_over_u / (1.0 - mach)
-    for ii in numba.prange(rows.size):
-        i = rows[ii]
+    # The span direction: n = (0, -sin G, cos G) and e = (0, cos G, sin G).
+    ey, ez = nsz, -nsy
+    # Steady part: the horseshoes by Biot-Savart (x / beta): the ends a, b of the
+    # bound leg are those of the line, the trailing legs run from them along x.
+    ray, raz = py - (qy - half * ey), pz - (qz - half * ez)
+    rby, rbz = py - (qy + half * ey), pz - (qz + half * ez)
+    ha2 = ray * ray + raz * raz
+    hb2 = rby * rby + rbz * rbz
+    leg_a = (nrz * ray - nry * raz) / ha2
+    leg_b = (nrz * rby - nry * rbz) / hb2
+    cross0 = ray * rbz - raz * rby
+    turn = nry * (raz - rbz) + nrz * (rby - ray)
+    length = 2.0 * half
+    for j in range(first, last):
+        dx = (px - box_x[j]) / beta
+        na = math.sqrt(dx * dx + ha2)
+        nb = math.sqrt(dx * dx + hb2)
+        bound = length * (ey * (ray / na - rby / nb) + ez * (raz / na - rbz / nb))
+        bound *= dx * turn / (cross0 * cross0 + dx * dx * length * length)
+        steady = bound + (1.0 + dx / nb) * leg_b - (1.0 + dx / na) * leg_a
+        row[box_col[j]] += (
+            _factor(j, px, box_x, box_coeff, sign, covered_strip, lam, x_cover) * steady
+        )
+    if omega_over_u == 0.0:
+        return
+    # Distance in the spanwise plane from the receiver to the line.
+    dy, dz = py - qy, pz - qz
+    along = dy * ey + dz * ez
+    clamped = min(max(along, -half), half)
+    dist = math.hypot(dy - clamped * ey, dz - clamped * ez)
+    order = span_rule(
+        clamped, dist, half, rate, span_nodes, span_weights, span_orders, nodes,
+        weights, t_nodes, t_weights,
+    )  # fmt: skip
+    # Behind the load the kernel holds the wake's 2-D doublet line,
+    # (e^{-i w x0/U} - 1) W with W = -2 (T1 r1^2 - 2 T2) / r1^4, singular on the
+    # scale of the receiver's distance from the wake sheet: it is subtracted at the
+    # nodes and added back integrated in closed form, 2 (rho . J n_r)/|rho|^2
+    # between the line's ends (J the quarter turn in the spanwise plane).
+    jy, jz = -nrz, nry
+    ay, az = dy + half * ey, dz + half * ez
+    by, bz = dy - half * ey, dz - half * ez
+    w_int = 2.0 * (
+        (by * jy + bz * jz) / (by * by + bz * bz) - (ay * jy + az * jz) / (ay * ay + az * az)
+    )
+    t1 = nry * nsy + nrz * nsz
+    for q in range(order):
+        t = t_nodes[q]
+        wq = t_weights[q]
+        y0 = py - (qy + t * ey)
+        z0 = pz - (qz + t * ez)
+        r2 = y0 * y0 + z0 * z0
+        r1 = math.sqrt(r2)
+        t2 = (y0 * nry + z0 * nrz) * (y0 * nsy + z0 * nsz)
+        wake = -2.0 * (t1 * r2 - 2.0 * t2) / (r2 * r2)
+        k1 = omega_over_u * r1
+        # An integral's error delta costs the entry about delta / r1 (in strip
+        # widths): near the line the segments take more points, and within 1e-3
+        # of a half-width each box takes its own contour.
+        direct = r1 < 1e-3 * half
+        fewest = 2 if r1 > half else 4 if r1 > 0.05 * half else 8
+        i0 = 0j
+        j0 = 0j
+        i0_zero = complex(math.nan)
+        u_prev = 0.0
+        t_prev = 0.0
+        for j in range(last - 1, first - 1, -1):
+            x0 = px - box_x[j]
+            big_r = math.sqrt(x0 * x0 + beta2 * r2)
+            u1 = (mach * big_r - x0) / (beta2 * r1)
+            t1_ = math.asinh(u1)
+            if t2 == 0.0 and u1 < 0.0:
+                # On the wake sheet, in the sender's plane: the residual in closed form.
+                if math.isnan(i0_zero.real):
+                    i0_zero = tail_integrals(0.0, k1, nodes, weights)[0]
+                i0_far = tail_integrals(-u1, k1, nodes, weights)[0]
+                dk = _sheet_residual(i0_zero, i0_far, u1, k1, r1, big_r, mach, t1, x0,
+                                     omega_over_u)  # fmt: skip
+                row[box_col[j]] += (
+                    LANDAHL_SIGN
+                    * _factor(j, px, box_x, box_coeff, sign, covered_strip, lam, x_cover)
+                    * wq
+                    * dk
+                )
+                continue
+            if j == last - 1 or direct:
+                i0, j0 = tail_integrals(u1, k1, nodes, weights)
+            else:
+                di, dj = segment_integrals(t1_, t_prev, u1, u_prev, k1, nodes, weights, fewest)
+                i0 += di
+                j0 += dj
+            u_prev = u1
+            t_prev = t1_
+            wp = -omega_over_u * x0
+            phase = complex(math.cos(wp), math.sin(wp))
+            dk = _increment(i0, j0, u1, k1, r1, big_r, mach, beta2, t1, t2, phase)
+            if x0 > 0.0:
+                dk -= (phase - 1.0) * wake
+            row[box_col[j]] += (
+                LANDAHL_SIGN
+                * _factor(j, px, box_x, box_coeff, sign, covered_strip, lam, x_cover)
+                * wq
+                * dk
+            )
+    for j in range(first, last):
+        x0 = px - box_x[j]
+        if x0 > 0.0:
+            wp = -omega_over_u * x0
+            dk = (complex(math.cos(wp), math.sin(wp)) - 1.0) * w_int
+            row[box_col[j]] += (
+                LANDAHL_SIGN
+                * _factor(j, px, box_x, box_coeff, sign, covered_strip, lam, x_cover)
+                * dk
+            )
+
+
+@numba.njit(cache=True, parallel=True)
+def coplanar_points(x, n, kappa, mach, out, span_nodes, span_weights, span_orders, nodes, weights):
+    """Scheme I's kernel F_n(X; kappa, M) at each point (x, n, kappa, mach) in one plane
+    (:func:`houbolt_tables.kernels.strip.strip_kernel`): the receiver at (x, n, 0), a unit
+    load at the origin spread over |y| <= 1/2, both normals along z. Here, not beside its
+    caller, so that numba's cache of it follows this file's changes."""
+    box_x = np.zeros(1)
+    box_coeff = np.full(1, 2.0 / (8.0 * math.pi))  # 2 * (eps / (8 pi)): F, not F / 2
+    box_col = np.zeros(1, np.int64)
+    for p in numba.prange(x.size):
         t_nodes = np.empty(32 * nodes.size)
         t_weights = np.empty(32 * nodes.size)
-        px, py, pz = rx[ii], ry[ii], rz[ii]
-        nry, nrz = rny[ii], rnz[ii]
-        for s in range(n_strips):
-            first, last = strip_first[s], strip_first[s + 1]
-            qy, qz = strip_y[s], strip_z[s]
-            nsy, nsz = strip_ny[s], strip_nz[s]
-            # The span direction: n = (0, -sin G, cos G) and e = (0, cos G, sin G).
-            ey, ez = nsz, -nsy
-            # Steady part: the horseshoes by Biot-Savart (x / beta): the ends a, b of the
-            # bound leg are those of the line, the trailing legs run from them along x.
-            ray, raz = py - (qy - half * ey), pz - (qz - half * ez)
-            rby, rbz = py - (qy + half * ey), pz - (qz + half * ez)
-            ha2 = ray * ray + raz * raz
-            hb2 = rby * rby + rbz * rbz
-            leg_a = (nrz * ray - nry * raz) / ha2
-            leg_b = (nrz * rby - nry * rbz) / hb2
-            cross0 = ray * rbz - raz * rby
-            turn = nry * (raz - rbz) + nrz * (rby - ray)
-            length = 2.0 * half
-            for j in range(first, last):
-                dx = (px - box_x[j]) / beta
-                na = math.sqrt(dx * dx + ha2)
-                nb = math.sqrt(dx * dx + hb2)
-                bound = length * (ey * (ray / na - rby / nb) + ez * (raz / na - rbz / nb))
-                bound *= dx * turn / (cross0 * cross0 + dx * dx * length * length)
-                steady = bound + (1.0 + dx / nb) * leg_b - (1.0 + dx / na) * leg_a
-                out[i, box_col[j]] += sign * box_coeff[j] * steady
-            if omega_over_u == 0.0:
-                continue
-            # Distance in the spanwise plane from the receiver to the line.
-            dy, dz = py - qy, pz - qz
-            along = dy * ey + dz * ez
-            clamped = min(max(along, -half), half)
-            dist = math.hypot(dy - clamped * ey, dz - clamped * ez)
-            order = span_rule(
-                clamped, dist, half, rate, span_nodes, span_weights, span_orders, nodes,
-                weights, t_nodes, t_weights,
-            )  # fmt: skip
-            # Behind the load the kernel holds the wake's 2-D doublet line,
-            # (e^{-i w x0/U} - 1) W with W = -2 (T1 r1^2 - 2 T2) / r1^4, singular on the
-            # scale of the receiver's distance from the wake sheet: it is subtracted at the
-            # nodes and added back integrated in closed form, 2 (rho . J n_r)/|rho|^2
-            # between the line's ends (J the quarter turn in the spanwise plane).
-            jy, jz = -nrz, nry
-            ay, az = dy + half * ey, dz + half * ez
-            by, bz = dy - half * ey, dz - half * ez
-            w_int = 2.0 * (
-                (by * jy + bz * jz) / (by * by + bz * bz)
-                - (ay * jy + az * jz) / (ay * ay + az * az)
-            )
-            t1 = nry * nsy + nrz * nsz
-            for q in range(order):
-                t = t_nodes[q]
-                wq = t_weights[q]
-                y0 = py - (qy + t * ey)
-                z0 = pz - (qz + t * ez)
-                r2 = y0 * y0 + z0 * z0
-                r1 = math.sqrt(r2)
-                t2 = (y0 * nry + z0 * nrz) * (y0 * nsy + z0 * nsz)
-                wake = -2.0 * (t1 * r2 - 2.0 * t2) / (r2 * r2)
-                k1 = omega_over_u * r1
-                # An integral's error delta costs the entry about delta / r1 (in strip
-                # widths): near the line the segments take more points, and within 1e-3
-                # of a half-width each box takes its own contour.
-                direct = r1 < 1e-3 * half
-                fewest = 2 if r1 > half else 4 if r1 > 0.05 * half else 8
-                i0 = 0j
-                j0 = 0j
-                u_prev = 0.0
-                t_prev = 0.0
-                for j in range(last - 1, first - 1, -1):
-                    x0 = px - box_x[j]
-                    big_r = math.sqrt(x0 * x0 + beta2 * r2)
-                    u1 = (mach * big_r - x0) / (beta2 * r1)
-                    t1_ = math.asinh(u1)
-                    if j == last - 1 or direct:
-                        i0, j0 = tail_integrals(u1, k1, nodes, weights)
-                    else:
-                        di, dj = segment_integrals(
-                            t1_, t_prev, u1, u_prev, k1, nodes, weights, fewest
-                        )
-                        i0 += di
-                        j0 += dj
-                    u_prev = u1
-                    t_prev = t1_
-                    wp = -omega_over_u * x0
-                    phase = complex(math.cos(wp), math.sin(wp))
-                    dk = _increment(i0, j0, u1, k1, r1, big_r, mach, beta2, t1, t2, phase)
-                    if x0 > 0.0:
-                        dk -= (phase - 1.0) * wake
-                    out[i, box_col[j]] += sign * LANDAHL_SIGN * box_coeff[j] * wq * dk
-            for j in range(first, last):
-                x0 = px - box_x[j]
-                if x0 > 0.0:
-                    wp = -omega_over_u * x0
-                    dk = (complex(math.cos(wp), math.sin(wp)) - 1.0) * w_int
-                    out[i, box_col[j]] += sign * LANDAHL_SIGN * box_coeff[j] * dk
+        row = np.zeros(1, np.complex128)
+        beta2 = 1.0 - mach[p] * mach[p]
+        add_strip(
+            row, x[p], float(n[p]), 0.0, 0.0, 1.0, 0, 1, 0.0, 0.0, 0.0, 1.0, box_x,
+            box_coeff, box_col, 0.5, kappa[p], mach[p], beta2, 1.0, NO_COVER,
+            span_nodes, span_weights, span_orders, nodes, weights, t_nodes, t_weights,
+        )  # fmt: skip
+        out[p] = row[0]

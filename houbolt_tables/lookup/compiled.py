@@ -253,34 +253,44 @@ def _points_all(x, n, kappa, mach, values, bridge, wake, axes, params, out):
 
 
 @numba.njit(cache=True)
-def scan(x, n, kappa, mach, bounds):
-    """Whether every point is valid and inside the table, the largest n off the bridge
-    (-1 if none) and whether any point is in the bridge.
+def scan(x, n, kappa, mach, bounds, exact):
+    """Whether every point is valid and within reach, the largest n of the points the
+    table answers off its bridge (-1 if none), whether any of those is in the bridge, and
+    how many points the exact kernel answers instead (marked in ``exact``, bool).
 
-    ``bounds`` (float64 (6,)): the smallest and largest |x| off the bridge, the
-    largest n, kappa and M, each already widened by the lookup's slack, and
-    ``x_near`` of :func:`lookup` (0: no bridge). A point fails if any value is
-    not finite, kappa < 0, M < 0 or M >= 1, x = 0 on the load strip (n = 0), or it
-    is outside the bounds.
+    ``bounds`` (float64 (11,)): the smallest |x| off the bridge, then the reach's largest
+    |x|, n, kappa and M, each already widened by the lookup's slack; ``x_near`` of
+    :func:`lookup` (0: no bridge); the table's largest |x|, n, kappa and M (widened
+    likewise); and the kappa below which (above 0) the exact kernel answers. A point
+    fails if any value is not finite, kappa < 0, M < 0 or M >= 1, x = 0 on the load strip
+    (n = 0), or it is beyond the reach.
     """
     x_lo, x_hi, n_hi, kappa_hi, mach_hi, x_near = (
         bounds[0], bounds[1], bounds[2], bounds[3], bounds[4], bounds[5],
     )  # fmt: skip
-    top, near_any = -1, False
+    x_tab, n_tab, kappa_tab, mach_tab, kappa_low = (
+        bounds[6], bounds[7], bounds[8], bounds[9], bounds[10],
+    )  # fmt: skip
+    top, near_any, count = -1, False, 0
     for p in range(len(x)):
         xp, ni, kp, mp = x[p], n[p], kappa[p], mach[p]
         ax = abs(xp)
         if not (math.isfinite(xp) and math.isfinite(kp) and math.isfinite(mp)):
-            return False, top, near_any
+            return False, top, near_any, count
         if kp < 0.0 or kp > kappa_hi or mp < 0.0 or mp >= 1.0 or mp > mach_hi or ni > n_hi:
-            return False, top, near_any
-        if ni > 0 and ax < x_near:
+            return False, top, near_any, count
+        near = ni > 0 and ax < x_near
+        if not near and (ax < x_lo or ax > x_hi):
+            return False, top, near_any, count
+        beyond = ni > n_tab or ax > x_tab or kp > kappa_tab or mp > mach_tab
+        exact[p] = beyond or 0.0 < kp < kappa_low
+        if exact[p]:
+            count += 1
+        elif near:
             near_any = True
-            continue
-        if ax < x_lo or ax > x_hi:
-            return False, top, near_any
-        top = max(top, ni)
-    return True, top, near_any
+        else:
+            top = max(top, ni)
+    return True, top, near_any, count
 
 
 # Matrices: every (receiving box, loaded box) pair at one (kappa, M) ---------------------
@@ -434,7 +444,7 @@ def dephased(counts, kappa, mach, plane, bridge, wake_n, axes, orders, params):
 @numba.njit(cache=True, parallel=True)
 def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, steady, kappa,
          mach, plane, bridge, wake_n, axes, orders, params, g, counts, row_phase,
-         column_phase, out):  # fmt: skip
+         column_phase, cover, out):  # fmt: skip
     """``out[i, j] = coeff[j] (F(X_ij, n_ij) + image_sign F(X_ij, n'_ij))`` at (kappa, M) for
     receiving boxes i in ``rows``: n = |s_i - s_j|, and n' = s_i + s_j + 1 the offset of
     box j's mirror image (a half grid's image term, which shares X and the block).
@@ -471,10 +481,13 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
     row_phase, column_phase : complex128 (2, N)
         ``exp(i a xd / lam)`` and ``exp(-i a xl / lam)`` with a = a_- (row 0) and a_+
         (row 1) (module comment); read only with ``g``.
+    cover : float64 (2,)
+        The largest n and |X| the table covers: a term beyond them is left 0, for the
+        exact kernel to add (:func:`houbolt_tables.kernels.nonplanar.add_block`).
     out : complex128 (N, N)
         The matrix: its rows ``rows`` are set.
 
-    Every pair must lie within the table's domain (checked by the caller from
+    Every pair within ``cover`` must lie within the table's domain (checked by the caller from
     :func:`offset_extremes`), and within the nodes of ``g`` if given.
     """
     beta2 = 1.0 - mach * mach
@@ -488,20 +501,22 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
             x = (xd[i] - xl[j]) / lam
             value = _entry(x, abs(sd[i] - sl[j]), i, j, steady, kappa, mach, beta2, plane,
                            bridge, wake_n, axes, orders, params, g, counts, row_phase,
-                           column_phase, w)  # fmt: skip
+                           column_phase, cover, w)  # fmt: skip
             if image_sign != 0.0:
                 value += image_sign * _entry(
                     x, sd[i] + sl[j] + 1, i, j, steady, kappa, mach, beta2, plane, bridge,
-                    wake_n, axes, orders, params, g, counts, row_phase, column_phase, w,
+                    wake_n, axes, orders, params, g, counts, row_phase, column_phase, cover, w,
                 )  # fmt: skip
             out[i, j] = coeff[j] * value
 
 
 @numba.njit(cache=True, inline="always")
 def _entry(x, n, i, j, steady, kappa, mach, beta2, plane, bridge, wake_n, axes, orders,
-           params, g, counts, row_phase, column_phase, w):  # fmt: skip
+           params, g, counts, row_phase, column_phase, cover, w):  # fmt: skip
     """F(x, n) of :func:`fill`'s entry (i, j): the steady closed form, G's stencil or the
-    plane's."""
+    plane's, and 0 beyond ``cover``."""
+    if n > cover[0] or abs(x) > cover[1]:
+        return 0j
     if steady:
         return complex(_strip_average(x, n, beta2))
     if g.shape[1] > 0 and n > 0:

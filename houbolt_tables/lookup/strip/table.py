@@ -10,12 +10,18 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from houbolt_tables import _validate
+from houbolt_tables.kernels.strip import REACH, strip_kernel
 from houbolt_tables.lookup import interp
 from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
 from houbolt_tables.lookup.base import Table, domain_slack
 from houbolt_tables.lookup.strip import layout, transform
 
-__all__ = ["KernelTable"]
+__all__ = ["EXACT_BELOW", "KernelTable"]
+
+#: Below this kappa (and above 0) lookups take the exact kernel: there the table's error
+#: is no longer small against F - F(kappa = 0), the frequency-dependent part that carries
+#: the aerodynamic damping (docs/theory.md §13).
+EXACT_BELOW = 0.006
 
 
 class KernelTable(Table):
@@ -62,17 +68,31 @@ class KernelTable(Table):
         if contents.has_bridge:
             self._axes["x_bridge"] = self._axis("x_bridge", contents.x_bridge)
         self._wake_axis = self._axis("tau_wake", contents.tau_wake, order="tau")
-        (x_lo, x_hi), n_hi, kappa_hi, mach_hi = (
-            self._domain[a] for a in ("x", "n", "kappa", "mach")
-        )
+        # The file's domain is what the table interpolates; lookups reach beyond it
+        # through the exact kernel (docs/theory.md §13).
+        self._tabulated = dict(self._domain)
+        tab = self._tabulated
+        self._domain = {
+            **tab,
+            "x": (tab["x"][0], max(tab["x"][1], REACH["x"])),
+            "n": (0.0, max(tab["n"][1], REACH["n"])),
+            "kappa": (0.0, max(tab["kappa"][1], REACH["kappa"])),
+            "mach": (0.0, max(tab["mach"][1], REACH["mach"])),
+        }
+        dom = self._domain
         self._bounds = np.array(
             [
-                x_lo - domain_slack(*self._domain["x"]),
-                x_hi + domain_slack(*self._domain["x"]),
-                n_hi[1],
-                kappa_hi[1] + domain_slack(*kappa_hi),
-                mach_hi[1] + domain_slack(*mach_hi),
-                x_lo if "x_bridge" in self._domain else 0.0,
+                dom["x"][0] - domain_slack(*dom["x"]),
+                dom["x"][1] + domain_slack(*dom["x"]),
+                dom["n"][1],
+                dom["kappa"][1] + domain_slack(*dom["kappa"]),
+                dom["mach"][1] + domain_slack(*dom["mach"]),
+                dom["x"][0] if "x_bridge" in dom else 0.0,
+                tab["x"][1] + domain_slack(*tab["x"]),
+                tab["n"][1],
+                tab["kappa"][1] + domain_slack(*tab["kappa"]),
+                tab["mach"][1] + domain_slack(*tab["mach"]),
+                EXACT_BELOW,
             ]
         )
         # What the compiled lookup needs of the table besides its arrays.
@@ -99,13 +119,15 @@ class KernelTable(Table):
         )
 
     def __repr__(self) -> str:
-        d = self._domain
+        d, r = self._tabulated, self._domain
         bridge = " (below, for n != 0: the bridge from 0)" if "x_bridge" in d else ""
         return (
-            f"KernelTable(version {self.version} from {self.source}: "
+            f"KernelTable(version {self.version} from {self.source}: tabulated "
             f"|x| in [{d['x'][0]:g}, {d['x'][1]:g}]{bridge}, |n| <= {d['n'][1]:g}, "
             f"kappa in [{d['kappa'][0]:g}, {d['kappa'][1]:g}], "
-            f"M in [{d['mach'][0]:g}, {d['mach'][1]:g}]; "
+            f"M in [{d['mach'][0]:g}, {d['mach'][1]:g}]; beyond, and at kappa < "
+            f"{EXACT_BELOW:g}, the exact kernel, to |x| {r['x'][1]:g}, |n| {r['n'][1]:g}, "
+            f"kappa {r['kappa'][1]:g}, M {r['mach'][1]:g}; "
             f"strips read {self._strips_read} of {len(self._c.n)})"
         )
 
@@ -134,8 +156,16 @@ class KernelTable(Table):
     @property
     def domain(self) -> dict[str, tuple[float, float]]:
         """Bounds of each argument of :meth:`kbar`: |x|, |n|, kappa, mach, and, for a
-        table with a bridge, ``x_bridge``: the |x| it covers for n != 0 (from 0)."""
+        table with a bridge, ``x_bridge``: the |x| it covers for n != 0 (from 0). Beyond
+        :attr:`tabulated`, within these, the exact kernel answers."""
         return dict(self._domain)
+
+    @property
+    def tabulated(self) -> dict[str, tuple[float, float]]:
+        """The domain the table interpolates (the file's ``domain``): at (0 <) kappa <
+        :data:`EXACT_BELOW`, and everywhere in :attr:`domain` beyond these bounds, the
+        exact kernel (:func:`houbolt_tables.kernels.strip.strip_kernel`) answers instead."""
+        return dict(self._tabulated)
 
     def _strips(self, top: int) -> NDArray[np.complex64]:
         """The values, with the strip offsets 0 .. ``top`` - 1 read from the file."""
@@ -167,11 +197,14 @@ class KernelTable(Table):
     def kbar(
         self, x: ArrayLike, n: ArrayLike, kappa: ArrayLike, mach: ArrayLike
     ) -> NDArray[np.complex128]:
-        """Strip-averaged kernel by table lookup.
+        """Strip-averaged kernel by table lookup, and beyond the table by the exact kernel.
 
         Same arguments, broadcasting and result as :func:`tablegen.kernel.kbar`;
         with a bridge (:attr:`domain` has ``x_bridge``), x = 0 and small |x| are
-        allowed for n != 0, where the kernel is smooth.
+        allowed for n != 0, where the kernel is smooth. Points inside :attr:`tabulated`
+        with kappa = 0 or kappa >= :data:`EXACT_BELOW` are interpolated; the others, up to
+        the bounds of :attr:`domain`, are computed by
+        :func:`houbolt_tables.kernels.strip.strip_kernel` (about a microsecond each).
 
         Raises
         ------
@@ -190,18 +223,34 @@ class KernelTable(Table):
         x, n, kappa, mach = np.broadcast_arrays(x, n, kappa, mach)
         shape = x.shape
         x, n, kappa, mach = (np.ascontiguousarray(a).ravel() for a in (x, n, kappa, mach))
-        valid, top, near_any = compiled.scan(x, n, kappa, mach, self._bounds)
+        exact = np.zeros(x.shape, dtype=bool)
+        valid, top, near_any, count = compiled.scan(x, n, kappa, mach, self._bounds, exact)
         if not valid:
             self._refuse(x, n, kappa, mach)
+        if count:
+            out = np.empty(x.shape, dtype=complex)
+            out[exact] = strip_kernel(x[exact], n[exact], kappa[exact], mach[exact])
+            table = ~exact
+            if count < len(x):
+                out[table] = self._interpolate(
+                    x[table], n[table], kappa[table], mach[table], top, near_any
+                )
+            return out.reshape(shape)
+        return self._interpolate(x, n, kappa, mach, top, near_any).reshape(shape)
+
+    def _interpolate(self, x, n, kappa, mach, top, near_any) -> NDArray[np.complex128]:
+        """Checked points inside :attr:`tabulated` by interpolation (1-D arrays; ``top``
+        and ``near_any`` from :func:`compiled.scan`)."""
+        from houbolt_tables.lookup import compiled
+
         # Only the strips and the bridge these points need are read from the file.
         values = self._strips(top + 1)
         bridge = self._bridge_values() if near_any else None
         if len(x) <= _PLANE_ABOVE or not (np.all(kappa == kappa[0]) and np.all(mach == mach[0])):
             if not self._six_point:  # the compiled loop's stencils are of six points
                 near = (np.abs(x) < self._compiled_params[2]) & (n > 0)
-                out = self._lookup(x, n, kappa, mach, near, values, bridge, None)
-                return out.reshape(shape)
-            return self._compiled(x, n, kappa, mach, values, bridge).reshape(shape)
+                return self._lookup(x, n, kappa, mach, near, values, bridge, None)
+            return self._compiled(x, n, kappa, mach, values, bridge)
         # Many points at one (kappa, M), as in a matrix: interpolate the table to that
         # (kappa, M) once, then along X per point.
         tau = layout.kappa_coordinate(kappa[:1], self._c.kappa0, self._c.kappa1)
@@ -213,7 +262,7 @@ class KernelTable(Table):
             self._wake(tau, np.arange(max(top, 0) + 1)), self._compiled_axes,
             self._compiled_orders, self._compiled_params, out,
         )  # fmt: skip
-        return out.reshape(shape)
+        return out
 
     def fill_matrix(
         self,
@@ -256,12 +305,42 @@ class KernelTable(Table):
         :func:`houbolt_tables.normalwash_matrix` does); the table is interpolated to
         (kappa, M) once and each entry costs a stencil along X and its decoding.
         """
-        from houbolt_tables.lookup import compiled
 
         xd, sd, xl, sl = (np.ascontiguousarray(a) for a in boxes)
         sd, sl = sd.astype(np.int64), sl.astype(np.int64)
         rows = np.ascontiguousarray(rows, dtype=np.int64)
         coeff = np.ascontiguousarray(coeff, dtype=complex)
+        steady = kappa == 0
+        tab = self._tabulated
+        x_reach = max(abs(xd.max() - xl.min()), abs(xd.min() - xl.max())) / strip_width
+        x_tab = tab["x"][1] + domain_slack(*tab["x"])
+        if steady:  # the closed form (eqs 45, 68): exact everywhere
+            cover = np.array([np.inf, np.inf])
+        elif EXACT_BELOW <= kappa <= tab["kappa"][1] + domain_slack(*tab["kappa"]) and mach <= tab[
+            "mach"
+        ][1] + domain_slack(*tab["mach"]):
+            cover = np.array([tab["n"][1], x_tab])
+        else:
+            cover = np.array([-1.0, -1.0])
+        if cover[0] < 0:
+            out[rows] = 0.0
+        else:
+            self._fill_tabulated(
+                out, (xd, sd, xl, sl), rows, image_sign, strip_width, coeff, kappa, mach,
+                int(min(n_max, cover[0])), min(x_reach, x_tab), cover,
+            )  # fmt: skip
+        if not steady and (n_max > cover[0] or x_reach > cover[1]):
+            _add_exact(out, (xd, sd, xl, sl), rows, image_sign, strip_width, coeff, kappa,
+                       mach, cover)  # fmt: skip
+
+    def _fill_tabulated(
+        self, out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, n_max, x_hi, cover
+    ) -> None:
+        """:meth:`fill_matrix`'s entries within ``cover``, by the table (or, steady, the
+        closed form); those beyond are set to 0."""
+        from houbolt_tables.lookup import compiled
+
+        xd, sd, xl, sl = boxes
         steady = kappa == 0
         g, counts = _NO_PLANE[0], np.zeros(1, np.int64)
         row_phase = column_phase = np.ones((2, len(xd)), complex)
@@ -275,7 +354,6 @@ class KernelTable(Table):
             plane = np.ascontiguousarray(plane)
             bridge = _NO_PLANE[0] if bridge is None else np.ascontiguousarray(bridge)
             wake = self._wake(tau, np.arange(n_max + 1))
-            x_hi = max(abs(xd.max() - xl.min()), abs(xd.min() - xl.max())) / strip_width
             counts = compiled.g_counts(x_hi, n_max, float(kappa), float(mach))
             # Decoding G on its nodes costs about what as many entries do: worth it when
             # the matrix has many more entries than G has nodes (and the table has a
@@ -295,7 +373,7 @@ class KernelTable(Table):
             coeff, steady,
             float(kappa), float(mach), plane, bridge, wake, self._compiled_axes,
             self._compiled_orders, self._compiled_params, g, counts, row_phase, column_phase,
-            out,
+            cover, out,
         )  # fmt: skip
 
     def _compiled(self, x, n, kappa, mach, values, bridge) -> NDArray[np.complex128]:
@@ -393,6 +471,37 @@ _SORT_ABOVE = 1 << 12
 #: Points at one (kappa, M) above this many interpolate the table's (kappa, M) plane
 #: first (a few hundred microseconds, then a one-axis stencil per point).
 _PLANE_ABOVE = 1 << 11
+
+
+def _add_exact(out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, cover) -> None:
+    """Add to :meth:`KernelTable.fill_matrix`'s rows the terms beyond ``cover`` (n, |X|;
+    negative: all), by the exact kernel in the grid's plane: strip s centred at
+    eta = (s + 1/2) lambda, its image at -eta."""
+    from houbolt_tables.kernels import nonplanar
+
+    xd, sd, xl, sl = boxes
+    order = np.lexsort((xl, sl))
+    starts = np.flatnonzero(np.r_[True, sl[order][1:] != sl[order][:-1]])
+    first = np.r_[starts, len(order)].astype(np.int64)
+    centre = (sl[order][starts] + 0.5) * strip_width
+    zeros = np.zeros(len(starts))
+    box_x = np.ascontiguousarray(xl[order])
+    # The kernel's entry is 4 pi box_coeff F / lambda (kernels/nonplanar.py).
+    box_coeff = np.ascontiguousarray(coeff.real[order]) * strip_width / (4.0 * np.pi)
+    box_col = order.astype(np.int64)
+    receivers = (
+        np.ascontiguousarray(xd[rows]), (sd[rows] + 0.5) * strip_width, np.zeros(len(rows)),
+        np.zeros(len(rows)), np.ones(len(rows)),
+    )  # fmt: skip
+    kernel_cover = np.array([strip_width, cover[0], cover[1]])
+    terms = [(centre, 1.0)] + ([(-centre, float(image_sign))] if image_sign else [])
+    for y, sign in terms:
+        nonplanar.add_block(
+            out, rows, *receivers, first, np.ascontiguousarray(y), zeros, zeros, zeros + 1.0,
+            box_x, box_coeff, box_col, 0.5 * strip_width, kappa / strip_width, float(mach),
+            sign, kernel_cover, nonplanar.SPAN_NODES, nonplanar.SPAN_WEIGHTS,
+            nonplanar.SPAN_ORDERS, nonplanar.NODES, nonplanar.WEIGHTS,
+        )  # fmt: skip
 
 
 def _runs(strips: NDArray) -> NDArray[np.int64]:

@@ -1,0 +1,159 @@
+"""Beyond the table: far strips, a wider domain and the lowest frequencies, by the exact
+kernel (houbolt_tables.kernels.strip, docs/theory.md §13), against the generator's
+quadrature of eq 44 (tablegen.kernel.kbar: another formulation, another code)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from houbolt_tables import Planform, load_table, normalwash_matrix
+from houbolt_tables.aero.loads import lift_coefficient, solve
+from houbolt_tables.kernels.steady import steady_kbar
+from houbolt_tables.kernels.strip import REACH, strip_kernel
+from houbolt_tables.lookup.strip.table import EXACT_BELOW
+from tablegen.kernel import kbar as quadrature
+
+
+@pytest.fixture(scope="module")
+def table():
+    return load_table()
+
+
+def _points(rng, count, x_range, n_range, kappa_range, mach_range):
+    sign = rng.choice([-1.0, 1.0], count)
+    x = sign * np.exp(rng.uniform(*np.log(x_range), count))
+    n = rng.integers(n_range[0], n_range[1] + 1, count)
+    kappa = rng.uniform(*kappa_range, count)
+    mach = rng.uniform(*mach_range, count)
+    return x, n, kappa, mach
+
+
+def test_domain_is_the_reach_and_tabulated_the_file(table):
+    dom, tab = table.domain, table.tabulated
+    assert tab["n"] == (0.0, 64.0) and tab["kappa"] == (0.0, 2.0) and tab["mach"] == (0.0, 0.9)
+    assert dom["n"][1] == REACH["n"] >= 256 and dom["x"][1] == REACH["x"] >= 256
+    assert dom["kappa"][1] == 4.0 and dom["mach"][1] == 0.95
+    with pytest.raises(ValueError, match="kappa"):
+        table.kbar(1.0, 1, 4.1, 0.5)
+    with pytest.raises(ValueError, match="mach"):
+        table.kbar(1.0, 1, 1.0, 0.96)
+    with pytest.raises(ValueError, match="n"):
+        table.kbar(1.0, REACH["n"] + 1, 1.0, 0.5)
+
+
+def test_far_strips_to_the_far_field_accuracy(table):
+    """|n| from 65 to 1024 (a half grid of 512 strips), |X| to 1024, kappa to 4, M to
+    0.95: |F - F_ref| <= 1e-4 |F| + 1e-11, the metric that a zero would fail (|F| is
+    1e-6 to 1e-10 there)."""
+    x, n, kappa, mach = _points(
+        np.random.default_rng(3), 120, (0.01, 1024.0), (65, 1024), (0.0, 4.0), (0.0, 0.95)
+    )
+    got = table.kbar(x, n, kappa, mach)
+    want = quadrature(x, n, kappa, mach)
+    assert np.all(np.abs(want) < 1e-3)  # the metric's floor is not what passes them
+    assert np.all(np.abs(got - want) <= 1e-4 * np.abs(want) + 1e-11)
+    # It is much better than that: 1e-7 relatively.
+    assert np.max(np.abs(got - want) / np.abs(want)) < 1e-6
+
+
+@pytest.mark.parametrize(
+    ("name", "x_range", "n_range", "kappa_range", "mach_range"),
+    [
+        ("kappa to 4", (0.05, 64.0), (0, 64), (2.0, 4.0), (0.0, 0.9)),
+        ("M to 0.95", (0.05, 64.0), (0, 64), (0.0, 2.0), (0.9, 0.95)),
+        ("|X| to 256", (64.0, 256.0), (0, 64), (0.0, 4.0), (0.0, 0.95)),
+        ("all at once", (0.05, 1024.0), (0, 64), (2.0, 4.0), (0.9, 0.95)),
+    ],
+)
+def test_wider_domain_to_the_near_field_accuracy(table, name, x_range, n_range, kappa_range,
+                                                 mach_range):  # fmt: skip
+    x, n, kappa, mach = _points(
+        np.random.default_rng(5), 80, x_range, n_range, kappa_range, mach_range
+    )
+    got = table.kbar(x, n, kappa, mach)
+    want = quadrature(x, n, kappa, mach)
+    error = np.abs(got - want) / (np.abs(want) + 0.01)
+    assert error.max() <= 1e-5, name
+
+
+def _frequency_part_errors(table, kappa, n, mach):
+    """max over X of |F - F_ref|, and of |F_ref - F(kappa = 0)|, on one row."""
+    ax = np.exp(np.linspace(np.log(0.05), np.log(64.0), 40))
+    x = np.r_[-ax[::-1], ax]
+    got = table.kbar(x, n, kappa, mach)
+    want = quadrature(x, n, kappa, mach)
+    steady = steady_kbar(x, np.full(x.shape, n), mach)
+    return np.abs(got - want).max(), np.abs(want - steady).max()
+
+
+@pytest.mark.parametrize("kappa", [1e-5, 1e-4, 1e-3, 0.003, 0.0059, 0.006, 0.0065, 0.01, 0.03])
+def test_low_frequency_damping_is_exact(table, kappa):
+    """The error against the frequency-dependent part F - F(0), which carries the
+    aerodynamic damping, at most 1e-3 of its largest value over X, for every kappa from
+    1e-5 (the table alone: 2.3 % at 1e-5, 0.74 % at 1e-3)."""
+    worst = 0.0
+    for n in (0, 1, 3, 10, 40):
+        for mach in (0.0, 0.5, 0.9):
+            error, scale = _frequency_part_errors(table, kappa, n, mach)
+            worst = max(worst, error / scale)
+    limit = 1e-5 if kappa < EXACT_BELOW else 1e-3
+    assert worst <= limit, worst
+
+
+def test_exact_kernel_meets_the_table_inside_it(table):
+    """Where both apply, the exact kernel and the table agree to the table's accuracy."""
+    x, n, kappa, mach = _points(
+        np.random.default_rng(11), 200, (0.05, 64.0), (0, 64), (0.01, 2.0), (0.0, 0.9)
+    )
+    error = np.abs(strip_kernel(x, n, kappa, mach) - table.kbar(x, n, kappa, mach))
+    assert np.max(error / (np.abs(table.kbar(x, n, kappa, mach)) + 0.01)) < 4e-6
+
+
+def _reference_matrix(grid, kappa, mach, sign):
+    """Scheme I's matrix (eqs 25-27) entry by entry from the generator's quadrature."""
+    lam = grid.strip_width
+    x = (grid.downwash_points[:, 0, None] - grid.load_points[None, :, 0]) / lam
+    s = grid.strip
+    f = quadrature(x, np.abs(s[:, None] - s[None, :]), kappa, mach)
+    f = f + sign * quadrature(x, s[:, None] + s[None, :] + 1, kappa, mach)
+    return 0.5 * f * grid.chords[None, :] / lam
+
+
+@pytest.mark.filterwarnings("ignore:.*Section VII:UserWarning")
+@pytest.mark.parametrize(
+    ("taper", "sweep", "k", "mach"),
+    [
+        (1.0, 0.0, 0.5, 0.5),  # uniform: the lattice path (distinct lookups)
+        (0.4, 30.0, 0.5, 0.5),  # swept: table within 64 strips, exact beyond
+        (0.4, 30.0, 0.02, 0.5),  # kappa below EXACT_BELOW: exact throughout
+        (0.4, 30.0, 1.0, 0.93),  # M beyond the table: exact throughout
+    ],
+)
+def test_forty_strips_a_half(table, taper, sweep, k, mach):
+    """A half grid of 40 strips meets its images 79 strips away, beyond the table's 64:
+    refused before, now every entry within 2e-6 of the largest (the table's accuracy)."""
+    grid = Planform.trapezoid(1.0, taper, 4.0, sweep).grid(3, 40, symmetric=True)
+    kappa = 2 * k * grid.strip_width
+    got = normalwash_matrix(grid, table, mach=mach, k=k, ref_chord=1.0)
+    want = _reference_matrix(grid, kappa, mach, 1.0)
+    assert np.abs(got - want).max() <= 2e-6 * np.abs(want).max()
+
+
+def test_antisymmetric_images_beyond_the_table(table):
+    grid = Planform.trapezoid(1.0, 0.5, 3.0, 20.0).grid(2, 36, symmetric=True)
+    got = normalwash_matrix(grid, table, mach=0.6, k=0.3, ref_chord=1.0, antisymmetric=True)
+    want = _reference_matrix(grid, 2 * 0.3 * grid.strip_width, 0.6, -1.0)
+    assert np.abs(got - want).max() <= 2e-6 * np.abs(want).max()
+
+
+def test_damping_of_a_wing_at_low_frequency(table):
+    """Im CL of the 8 x 16 AR 2 wing in heave-like incidence at M 0.5, k = 0.005
+    (kappa = 6.25e-4): the table alone put it 0.26 % off; now within 1e-5."""
+    grid = Planform.trapezoid(1.0, 1.0, 1.0).grid(8, 16, symmetric=True)
+    w = -np.ones(grid.size)
+    dcp = solve(grid, table, w, mach=0.5, k=0.005, ref_chord=1.0)
+    got = lift_coefficient(grid, dcp)
+    a = _reference_matrix(grid, 2 * 0.005 * grid.strip_width, 0.5, 1.0)
+    want = lift_coefficient(grid, np.linalg.solve(a, w))
+    assert abs(got.imag - want.imag) <= 1e-5 * abs(want.imag)

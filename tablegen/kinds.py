@@ -76,12 +76,15 @@ class Kind:
 def _strip_checks(table, spec: TableSpec, count: int, seed: int) -> list[Check]:
     stated = table.stated_error
     points = strip_generate.random_points(spec, count, seed=seed)
-    error = strip_generate.error_metric(table.kbar(*points), kbar(*points))
+    error = strip_generate.error_metric(table.interpolate(*points), kbar(*points))
     checks = [("random points", float(error.max()), stated["max"])]
     if "bridge_max" in stated:
         points = strip_generate.random_bridge_points(spec, count, seed=seed)
-        error = strip_generate.error_metric(table.kbar(*points), kbar(*points))
+        error = strip_generate.error_metric(table.interpolate(*points), kbar(*points))
         checks.append(("bridge points", float(error.max()), stated["bridge_max"]))
+    if "dense_rows" in stated:  # files of table 1.3.0 on
+        dense = strip_generate.measure_dense_rows(table, spec)
+        checks.append(("dense rows", dense["max"], stated["dense_rows"]["max"]))
     return checks
 
 

@@ -338,7 +338,7 @@ def test_json_spec_under_a_shipped_name_refused(shipped, tmp_path, capsys):
 
 @pytest.mark.parametrize("shipped", [TableSpec.default(), AirfoilTableSpec.default()])
 def test_out_with_a_shipped_file_name_refused(shipped, tmp_path, capsys):
-    out = tmp_path / shipped.filename  # houbolt-kbar-1.2.0.h5, houbolt-kbar2d-1.0.0.h5
+    out = tmp_path / shipped.filename  # houbolt-kbar-1.3.0.h5, houbolt-kbar2d-1.0.0.h5
     assert main(["generate", "--spec", "ci", "--out", str(out)]) == 2
     line = error_line(capsys)
     assert f"{out}: the file name of the shipped table {shipped.name} {shipped.version}" in line

@@ -269,7 +269,7 @@ def test_real_deck_flutter_and_qhh(plate, table):
         warnings.simplefilter("ignore")
         result = plate.flutter(50, table=table)
         q = plate.qhh(table=table)
-    assert q.matrices.shape == (len(q.ks), 2, 2) and q.ks.max() <= 2.0
+    assert q.matrices.shape == (len(q.ks), 2, 2) and q.ks.max() <= 4.0
     assert len(result.results) == len(plate.flutter_cases[50].densities) == 93
     # PKNL along the deck's (density, velocity) path at M = 0.5: the frequencies coalesce
     # between the plunge (16.8 rad/s) and pitch (66.8 rad/s) modes.
@@ -603,7 +603,7 @@ def test_qhh_command_writes_q_and_the_normalwash_matrices(plate, table, tmp_path
         q = plate.qhh(table=table)
         last = ht.normalwash_matrix(plate.grid, table, mach=q.machs[-1], k=q.ks[-1],
                                     ref_chord=1.0)  # fmt: skip
-    assert "AJJ: 120 (M, k) pairs of 100 x 100" in capsys.readouterr().out
+    assert "AJJ: 126 (M, k) pairs of 100 x 100" in capsys.readouterr().out
     np.testing.assert_array_equal(QHH.from_hdf5(tmp_path / "q.h5").matrices, q.matrices)
     ajj = Normalwash.from_hdf5(tmp_path / "ajj.h5")
     np.testing.assert_array_equal(ajj.ks, q.ks)

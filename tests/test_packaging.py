@@ -119,7 +119,7 @@ def test_installed_wheel_loads_its_table_from_another_folder(wheel, tmp_path):
     table, table2d, module, version, real, imag = json.loads(result.stdout)
     site = str(env_dir)
     assert table.startswith(site) and table2d.startswith(site) and module.startswith(site)
-    assert Path(table).name == DEFAULT_TABLE and version == "1.2.0"
+    assert Path(table).name == DEFAULT_TABLE and version == "1.3.0"
     from houbolt_tables import load_table
 
     assert complex(real, imag) == load_table().kbar(0.5, 1, 0.3, 0.5)

@@ -31,7 +31,20 @@ def test_found_and_matches_manifest(table):
     entry = json.loads((path.parent / MANIFEST).read_text())["files"][DEFAULT_TABLE]
     assert file_sha256(path) == entry["sha256"]
     assert path.stat().st_size == entry["size"] <= 64 * 2**20
-    assert table.version == "1.2.0"
+    assert table.version == "1.3.0"
+
+
+def test_stored_check_has_dense_rows(table):
+    """Table 1.3.0 states its error along dense rows too (tablegen.strip.generate), and a
+    new measurement finds what it states."""
+    from tablegen.strip.generate import dense_rows, measure_dense_rows
+
+    stated = table.stated_error["dense_rows"]
+    assert stated["rows"] == len(dense_rows(TableSpec.default())) == 468
+    assert stated["max"] <= 1e-5
+    again = measure_dense_rows(table, TableSpec.default())
+    assert again["max"] == pytest.approx(stated["max"], rel=1e-2)
+    assert again["points"] == stated["points"]
 
 
 def test_domain_is_the_default_spec(table):

@@ -82,7 +82,7 @@ def kernel(
     """
     from tablegen.kernel import kbar_row
 
-    x_min = table.domain["x"][0]
+    x_min = table.tabulated["x"][0]
     worst = 0.0
     panels = []
     for kappa, mach in cases:
@@ -95,7 +95,7 @@ def kernel(
             x_mark = np.concatenate([-side[::-1], side])
             if n > 0:  # the bridge through X = 0
                 x_mark = np.sort(np.concatenate([x_mark, [-0.025, 0.0, 0.025]]))
-            f_mark = table.kbar(x_mark, n, kappa, mach)
+            f_mark = table.interpolate(x_mark, n, kappa, mach)
             check = x_mark != 0
             direct = kbar_row(x_mark[check], n, kappa, mach)
             worst = max(worst, _metric(f_mark[check], direct).max())
@@ -164,7 +164,7 @@ def table_error(
     from tablegen.kernel import kbar_row
 
     rng = np.random.default_rng(seed)
-    dom = table.domain
+    dom = table.tabulated
     (x_lo, x_hi), (_, n_max), (k_lo, k_hi), (_, m_hi) = (
         dom["x"],
         dom["n"],
@@ -192,7 +192,7 @@ def table_error(
             ax = np.exp(rng.uniform(u_edges[cell], u_edges[cell + 1]))
             xb = rng.uniform(b_edges[bcell], b_edges[bcell + 1]) if n > 0 and bridge else []
             x = np.concatenate([-ax, ax, xb])
-            err = _metric(table.kbar(x, n, kappa, mach), kbar_row(x, n, kappa, mach))
+            err = _metric(table.interpolate(x, n, kappa, mach), kbar_row(x, n, kappa, mach))
             points += len(x)
             if err.max() > top[0]:
                 top = (float(err.max()), (float(x[err.argmax()]), n, kappa, mach))
@@ -268,7 +268,7 @@ def table_edge_scan(
     """
     from tablegen.kernel import kbar_row
 
-    dom = table.domain
+    dom = table.tabulated
     side = np.geomspace(dom["x"][0], dom["x"][1], points)
     bridge = dom.get("x_bridge", (0.0, 0.0))[1]
     top, hot = (0.0, None), []
@@ -279,7 +279,7 @@ def table_edge_scan(
                 x = np.concatenate([-side, side])
                 if n > 0 and bridge:
                     x = np.concatenate([x, np.linspace(-bridge, bridge, 52)[1:-1]])
-                err = _metric(table.kbar(x, n, kappa, mach), kbar_row(x, n, kappa, mach))
+                err = _metric(table.interpolate(x, n, kappa, mach), kbar_row(x, n, kappa, mach))
                 rows += 1
                 if err.max() > top[0]:
                     top = (float(err.max()), (float(x[err.argmax()]), n, kappa, mach))
@@ -311,7 +311,8 @@ def small_kappa(
     strips: tuple[int, ...] = (0, 1, 5, 30),
     machs: tuple[float, ...] = (0.0, 0.5, 0.9),
 ) -> dict:
-    """The table at small kappa, against the frequency-dependent part of the kernel.
+    """The table at small kappa, against the frequency-dependent part of the kernel, and
+    the lookups, which take the exact kernel below ``EXACT_BELOW`` (docs/theory.md §13).
 
     The error metric of the map, with its floor of 0.01, cannot see errors of this size.
 
@@ -327,24 +328,81 @@ def small_kappa(
     dict
         ``rows``: per kappa, the worst over (n, M) of
         max_X |F_table - F| / max_X |F - F_steady| (F_steady the closed form at
-        kappa = 0) and of the map's metric; ``strips`` and ``machs``.
+        kappa = 0), the same for the lookups (``lookup_of_unsteady_part``), and the map's
+        metric; ``strips`` and ``machs``.
     """
     from houbolt_tables.kernels.steady import steady_kbar
     from tablegen.kernel import kbar_row
 
-    side = np.geomspace(table.domain["x"][0], table.domain["x"][1], 60)
+    side = np.geomspace(table.tabulated["x"][0], table.tabulated["x"][1], 60)
     x = np.concatenate([-side, side])
     out = []
     for kappa in kappas:
-        worst, metric = 0.0, 0.0
+        worst, lookup, metric = 0.0, 0.0, 0.0
         for n in strips:
             for mach in machs:
                 direct = kbar_row(x, n, kappa, mach)
-                err = np.abs(table.kbar(x, n, kappa, mach) - direct)
-                worst = max(worst, err.max() / np.abs(direct - steady_kbar(x, n, mach)).max())
-                metric = max(metric, _metric(table.kbar(x, n, kappa, mach), direct).max())
-        out.append({"kappa": kappa, "of_unsteady_part": worst, "metric": metric})
+                unsteady = np.abs(direct - steady_kbar(x, n, mach)).max()
+                alone = table.interpolate(x, n, kappa, mach)
+                worst = max(worst, np.abs(alone - direct).max() / unsteady)
+                looked_up = table.kbar(x, n, kappa, mach)
+                lookup = max(lookup, np.abs(looked_up - direct).max() / unsteady)
+                metric = max(metric, _metric(alone, direct).max())
+        out.append(
+            {"kappa": kappa, "of_unsteady_part": worst, "lookup_of_unsteady_part": lookup,
+             "metric": metric}
+        )  # fmt: skip
     return {"rows": out, "strips": strips, "machs": machs}
+
+
+def reach(table: KernelTable, *, points: int = 200, seed: int = 0) -> dict:
+    """Lookups beyond the table (docs/theory.md §13) against the generator's quadrature,
+    by region: the far-field metric ``|F - F_ref| / (1e-4 |F| + 1e-11)`` (at most 1
+    passes), the map's metric and the relative error, each the worst over the region.
+
+    Parameters
+    ----------
+    table : KernelTable
+        The 3-D kernel table.
+    points, seed : int
+        Random points per region and their seed.
+
+    Returns
+    -------
+    dict
+        ``regions``: per region its name, bounds of |X|, n, kappa and M, and
+        ``far_metric``, ``near_metric`` and ``relative``; and ``points``.
+    """
+    from tablegen.kernel import kbar
+
+    regions = [
+        ("far strips", (0.01, 1024.0), (65, 1024), (0.0, 4.0), (0.0, 0.95)),
+        ("kappa 2 to 4", (0.05, 64.0), (0, 64), (2.0, 4.0), (0.0, 0.9)),
+        ("M 0.9 to 0.95", (0.05, 64.0), (0, 64), (0.0, 2.0), (0.9, 0.95)),
+        ("long offsets", (64.0, 1024.0), (0, 64), (0.0, 4.0), (0.0, 0.95)),
+        ("kappa 1e-5 to 0.006", (0.05, 64.0), (0, 64), (1e-5, 0.006), (0.0, 0.9)),
+    ]
+    rng = np.random.default_rng(seed)
+    out = []
+    for name, xs, ns, kappas, machs in regions:
+        x = rng.choice([-1.0, 1.0], points) * np.exp(rng.uniform(*np.log(xs), points))
+        n = rng.integers(ns[0], ns[1] + 1, points)
+        if kappas[0] > 0:  # log-uniform
+            kappa = np.exp(rng.uniform(*np.log(kappas), points))
+        else:
+            kappa = rng.uniform(*kappas, points)
+        mach = rng.uniform(*machs, points)
+        got, want = table.kbar(x, n, kappa, mach), kbar(x, n, kappa, mach)
+        err = np.abs(got - want)
+        out.append(
+            {
+                "region": name, "x": xs, "n": ns, "kappa": kappas, "mach": machs,
+                "far_metric": float((err / (1e-4 * np.abs(want) + 1e-11)).max()),
+                "near_metric": float(_metric(got, want).max()),
+                "relative": float((err / np.abs(want)).max()),
+            }
+        )  # fmt: skip
+    return {"regions": out, "points": points}
 
 
 # --------------------------------------------------------------------------------------
@@ -487,7 +545,7 @@ def _max_strips(table: KernelTable, aspect_ratio: float, chordwise: int) -> int:
     """Most strips per half (a power of two) of a chord-1 rectangular half grid within the
     table's limits: image offsets up to 2S - 1 <= n_max, |X| < 2S/A <= x_max, and within-strip
     offsets eps / (2 lambda) >= x_min."""
-    dom = table.domain
+    dom = table.tabulated
     fits = [
         int(s)
         for s in 2 ** np.arange(1, 12)

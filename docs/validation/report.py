@@ -19,6 +19,7 @@ import numpy as np
 
 import houbolt_tables
 from houbolt_tables import KernelTable
+from houbolt_tables.lookup.strip.table import EXACT_BELOW
 
 from .cases import METRIC
 
@@ -222,10 +223,28 @@ def _small_kappa_sentence(check: dict, lowest: dict) -> str:
         "max_X |F_table - F| / max_X |F - F(kappa = 0)|, per kappa: "
         f"{listing}. The map's metric, floored at 0.01, stays at or below "
         f"{_g(max(r['metric'] for r in rows), 2)} there and cannot show it; but this "
-        "part carries the aerodynamic damping at low frequency, so at strip reduced "
-        "frequencies kappa = 2 k lambda / c of order 1e-3 (low k on narrow strips) the "
-        "imaginary parts of the loads can inherit errors of this order."
+        "part carries the aerodynamic damping at low frequency. Below kappa = "
+        f"{EXACT_BELOW:g} lookups therefore take the exact kernel (docs/theory.md §13): "
+        "the same measure of the lookups is "
+        + ", ".join(f"{_g(r['lookup_of_unsteady_part'], 2)} at {r['kappa']:g}" for r in rows)
+        + "."
     )
+
+
+def _reach_table(check: dict) -> str:
+    """The lookups beyond the table, by region (docs/theory.md §13)."""
+    lines = [
+        "| region | \\|X\\| | n | kappa | M | far-field metric | map's metric | relative |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for g in check["regions"]:
+        ranges = [f"{lo:g} to {hi:g}" for lo, hi in (g["x"], g["n"], g["kappa"], g["mach"])]
+        lines.append(
+            f"| {g['region']} | "
+            + " | ".join(ranges)
+            + f" | {_g(g['far_metric'], 2)} | {_g(g['near_metric'], 2)} | {_g(g['relative'], 2)} |"
+        )
+    return "\n".join(lines)
 
 
 def _accuracy_sentence(table: KernelTable, te: dict, scan: dict) -> str:
@@ -505,7 +524,7 @@ def render(table: KernelTable, r: dict, seconds: dict[str, float], total: float)
     str
         The markdown of ``validation.md``.
     """
-    dom = table.domain
+    dom, reach = table.tabulated, table.domain
     conv = r["airfoil"]["convergence"]
     boxes = conv[0.5]["boxes"]
 
@@ -579,13 +598,23 @@ def render(table: KernelTable, r: dict, seconds: dict[str, float], total: float)
         "accuracy_sentence": _accuracy_sentence(table, te, r["scan"]),
         "small_kappa_sentence": _small_kappa_sentence(r["small_kappa"], te["lowest_row"]),
         "small_kappa_worst": _pct(max(x["of_unsteady_part"] for x in r["small_kappa"]["rows"])),
+        "small_kappa_lookup_worst": _g(
+            max(x["lookup_of_unsteady_part"] for x in r["small_kappa"]["rows"]), 2
+        ),
+        "reach_table": _reach_table(r["reach"]),
+        "reach_points": r["reach"]["points"],
+        "reach_x": reach["x"][1],
+        "reach_n": reach["n"][1],
+        "reach_k": reach["kappa"][1],
+        "reach_m": reach["mach"][1],
+        "reach_half_k": reach["kappa"][1] / 2,
+        "exact_below": EXACT_BELOW,
         "kernel_cases": ", ".join(f"({k:g}, {m:g})" for k, m in r["kernel"]["cases"]),
         "kernel_worst": _g(r["kernel"]["worst"]),
         "x_min": dom["x"][0],
         "x_max": dom["x"][1],
         "n_max": dom["n"][1],
         "k_max": dom["kappa"][1],
-        "half_k_max": dom["kappa"][1] / 2,
         "m_max": dom["mach"][1],
         "q_max": table.airfoil.domain["q"][1],
         "eps_min": 2 * dom["x"][0],

@@ -17,6 +17,7 @@ QUICK = {
     "table_error": {"x_cells": 8, "kappa_cells": 4, "bridge_cells": 2, "rows_per_cell": 2},
     "scan": {"kappas": (0.0, 2.0), "machs": (0.0, 0.9), "strips": (0, 1), "points": 100},
     "small_kappa": {"kappas": (1e-3,), "strips": (0,), "machs": (0.5,)},
+    "reach": {"points": 5},
     # N = 4, 16, 64 and 128 are quoted; N = 2 is left out, beyond first-order behaviour.
     "airfoil": {"boxes": (4, 8, 16, 32, 64, 128), "possio_boxes": (16, 32), "curve_points": 4},
     "steady_cla": {"aspect_ratios": (2.0,), "chordwise": 4},  # A = 2 is quoted
@@ -78,6 +79,7 @@ def main(argv: list[str] | None = None) -> dict:
         seconds[name] = time.perf_counter() - t
         print(f"{plots.FIGURES[name]}: {seconds[name]:.1f} s", flush=True)
     r["small_kappa"] = run("small_kappa", cases.small_kappa, table)
+    r["reach"] = run("reach", cases.reach, table)
     r["lookup"] = run("lookup", cases.lookup_timing, table)
     r["dlm"] = cases.doublet_lattice_strips(table)
     r["errata"] = cases.errata_numbers()

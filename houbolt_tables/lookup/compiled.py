@@ -248,6 +248,32 @@ def lookup(x, n, kappa, mach, values, bridge, wake, axes, params, out) -> None:
 
 
 @numba.njit(cache=True)
+def table_order(x, n, kappa, mach, axes, params, strips):
+    """A permutation of the points into table order, by (side, n, tau cell, sigma cell):
+    neighbouring points then share their stencils' cache lines. A counting sort, two
+    passes over the points (``strips``: the table's count of n; ``axes``, ``params`` as
+    for :func:`lookup`)."""
+    kappa0, kappa1 = params[0], params[1]
+    taus, sigmas = int(axes[1, 2]), int(axes[2, 2])
+    keys = np.empty(len(x), np.int64)
+    counts = np.zeros(2 * strips * taus * sigmas + 1, np.int64)
+    for p in range(len(x)):
+        tau = math.asinh(kappa[p] / kappa0) + kappa[p] / kappa1
+        jt = min(max(int((tau - axes[1, 0]) / axes[1, 1]), 0), taus - 1)
+        js = min(max(int((math.atanh(mach[p]) - axes[2, 0]) / axes[2, 1]), 0), sigmas - 1)
+        strip = (strips if x[p] > 0 else 0) + n[p]
+        keys[p] = (strip * taus + jt) * sigmas + js
+        counts[keys[p] + 1] += 1
+    for k in range(1, counts.size):
+        counts[k] += counts[k - 1]
+    order = np.empty(len(x), np.int64)
+    for p in range(len(x)):
+        order[counts[keys[p]]] = p
+        counts[keys[p]] += 1
+    return order
+
+
+@numba.njit(cache=True)
 def _points_all(x, n, kappa, mach, values, bridge, wake, axes, params, out):
     _points(0, len(x), x, n, kappa, mach, values, bridge, wake, axes, params, out)
 

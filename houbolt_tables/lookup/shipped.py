@@ -29,7 +29,7 @@ __all__ = [
     "shipped_path",
 ]
 
-DEFAULT_TABLE = "houbolt-kbar-1.2.0.h5"
+DEFAULT_TABLE = "houbolt-kbar-1.3.0.h5"
 DEFAULT_TABLE_2D = "houbolt-kbar2d-1.0.0.h5"
 
 

@@ -354,13 +354,14 @@ def measure_error(
     -------
     dict
         The metric, the number of points, the seed, and the ``max`` and ``p99``
-        of the error (and ``bridge_max``), to three digits.
+        of the error (and ``bridge_max``), to three digits; and ``dense_rows``
+        (:func:`measure_dense_rows`).
     """
     points = random_points(spec, spec.check_points, seed)
     bridge = random_bridge_points(spec, spec.check_points, seed) if spec.has_bridge else None
     total = spec.check_points * (1 if bridge is None else 2)
     with tqdm(total=total, unit="point", desc="error check", disable=not progress) as bar:
-        metric = error_metric(table.kbar(*points), in_blocks(kbar, points, bar))
+        metric = error_metric(table.interpolate(*points), in_blocks(kbar, points, bar))
         # Three digits: enough to state the accuracy, and the file's bytes do not
         # follow round-off changes in the lookup code.
         error = {
@@ -371,6 +372,59 @@ def measure_error(
             "p99": float(f"{np.quantile(metric, 0.99):.3g}"),
         }
         if bridge is not None:
-            metric = error_metric(table.kbar(*bridge), in_blocks(kbar, bridge, bar))
+            metric = error_metric(table.interpolate(*bridge), in_blocks(kbar, bridge, bar))
             error["bridge_max"] = float(f"{metric.max():.3g}")
+    error["dense_rows"] = measure_dense_rows(table, spec, progress=progress)
     return error
+
+
+#: Dense rows of the stored check (:func:`dense_rows`): strip offsets, and kappa and M
+#: as fractions of the table's largest, near the ends as well as inside (where one-sided
+#: stencils and fast wake phases live, which random points can miss).
+DENSE_STRIPS = (0, 1, 2, 3, 4, 6, 8, 12, 16, 24, 32, 48, 64)
+DENSE_KAPPAS = (0.02, 0.1, 0.25, 0.4, 0.55, 0.7, 0.8, 0.9, 0.97)
+DENSE_MACHS = (0.03, 0.35, 0.65, 0.97)
+#: Log-spaced |X| of each sign on a dense row, and uniform X through the bridge.
+DENSE_X, DENSE_BRIDGE_X = 200, 24
+
+
+def dense_rows(spec: TableSpec) -> list[tuple[int, float, float]]:
+    """The (n, kappa, M) rows of the stored dense check: every offset of
+    :data:`DENSE_STRIPS` up to ``n_max`` (and ``n_max``), with every kappa and M of
+    :data:`DENSE_KAPPAS` and :data:`DENSE_MACHS` times the table's largest."""
+    strips = sorted({n for n in DENSE_STRIPS if n <= spec.n_max} | {spec.n_max})
+    return [
+        (n, spec.kappa_max * k, spec.mach_max * m)
+        for n in strips
+        for k in DENSE_KAPPAS
+        for m in DENSE_MACHS
+    ]
+
+
+def measure_dense_rows(table: KernelTable, spec: TableSpec, *, progress: bool = False) -> dict:
+    """The table's error along dense rows against the direct kernel (one quadrature a
+    row, :func:`tablegen.strip.kernel.kbar_row`).
+
+    Returns
+    -------
+    dict
+        ``rows``, ``points`` (in all), the worst metric ``max`` (three digits) and
+        where it is, ``at`` = [X, n, kappa, M].
+    """
+    side = np.geomspace(spec.x_min, spec.x_max, DENSE_X)
+    x_main = np.concatenate([-side[::-1], side])
+    x_bridge = np.linspace(-spec.x_min, spec.x_min, DENSE_BRIDGE_X + 2)[1:-1]
+    worst, at, points = -1.0, None, 0
+    rows = dense_rows(spec)
+    for n, kappa, mach in tqdm(rows, unit="row", desc="dense rows", disable=not progress):
+        x = np.concatenate([x_main, x_bridge]) if n > 0 and spec.has_bridge else x_main
+        metric = error_metric(table.interpolate(x, n, kappa, mach), kbar_row(x, n, kappa, mach))
+        points += len(x)
+        if metric.max() > worst:
+            worst, at = float(metric.max()), [float(x[metric.argmax()]), n, kappa, mach]
+    return {
+        "rows": len(rows),
+        "points": points,
+        "max": float(f"{worst:.3g}"),
+        "at": [float(f"{v:.4g}") for v in at],
+    }

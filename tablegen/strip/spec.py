@@ -57,7 +57,7 @@ class TableSpec(JsonSpec):
     """
 
     name: str = "houbolt-kbar"
-    version: str = "1.2.0"
+    version: str = "1.3.0"
     x_min: float = 0.05
     x_max: float = 64.0
     x_nodes: int = 62

@@ -95,6 +95,10 @@ class KernelTable(Table):
                 EXACT_BELOW,
             ]
         )
+        # The table alone (:meth:`interpolate`): the reach is the tabulated domain.
+        self._table_bounds = self._bounds.copy()
+        self._table_bounds[1:5] = self._bounds[6:10]
+        self._table_bounds[10] = 0.0
         # What the compiled lookup needs of the table besides its arrays.
         axes = [self._axes[a] for a in ("u", "tau", "sigma")]
         bridge = self._axes.get("x_bridge")
@@ -181,12 +185,15 @@ class KernelTable(Table):
             self._bridge = layout.read_bridge(self.source, self._c.bridge_shape)
         return self._bridge
 
-    def _refuse(self, x: NDArray, n: NDArray, kappa: NDArray, mach: NDArray) -> NoReturn:
-        """Raise the ValueError that says why points failed :func:`compiled.scan`."""
+    def _refuse(
+        self, x: NDArray, n: NDArray, kappa: NDArray, mach: NDArray, tabulated: bool
+    ) -> NoReturn:
+        """Raise the ValueError that says why points failed :func:`compiled.scan`
+        (against :attr:`tabulated`, else :attr:`domain`)."""
         _validate.real_array("x", x)
         kappa, mach = _validate.frequencies(kappa), _validate.machs(mach)
         x = _validate.offsets(x, n)
-        dom = self.domain
+        dom = self._tabulated if tabulated else self._domain
         near = (np.abs(x) < dom["x"][0]) & (n > 0) if "x_bridge" in dom else np.zeros(x.shape, bool)
         self._refuse_outside("|x|", np.abs(x[~near]), dom["x"])
         self._refuse_outside("|n|", n, dom["n"])
@@ -212,6 +219,23 @@ class KernelTable(Table):
             For invalid arguments, or arguments outside :attr:`domain`
             (|x|, |n|, kappa, mach), which are never extrapolated.
         """
+        return self._evaluate(x, n, kappa, mach, self._bounds)
+
+    def interpolate(
+        self, x: ArrayLike, n: ArrayLike, kappa: ArrayLike, mach: ArrayLike
+    ) -> NDArray[np.complex128]:
+        """The table alone: :meth:`kbar` by interpolation only, within :attr:`tabulated`
+        and at every kappa there (what the generator's check and ``verify`` measure).
+
+        Raises
+        ------
+        ValueError
+            For invalid arguments, or arguments outside :attr:`tabulated`.
+        """
+        return self._evaluate(x, n, kappa, mach, self._table_bounds)
+
+    def _evaluate(self, x, n, kappa, mach, bounds) -> NDArray[np.complex128]:
+        """:meth:`kbar` with the reach and the exact band of ``bounds``."""
         from houbolt_tables.lookup import compiled  # numba: loaded on first use
 
         x, n, kappa, mach = (
@@ -224,9 +248,9 @@ class KernelTable(Table):
         shape = x.shape
         x, n, kappa, mach = (np.ascontiguousarray(a).ravel() for a in (x, n, kappa, mach))
         exact = np.zeros(x.shape, dtype=bool)
-        valid, top, near_any, count = compiled.scan(x, n, kappa, mach, self._bounds, exact)
+        valid, top, near_any, count = compiled.scan(x, n, kappa, mach, bounds, exact)
         if not valid:
-            self._refuse(x, n, kappa, mach)
+            self._refuse(x, n, kappa, mach, bounds is self._table_bounds)
         if count:
             out = np.empty(x.shape, dtype=complex)
             out[exact] = strip_kernel(x[exact], n[exact], kappa[exact], mach[exact])
@@ -385,11 +409,9 @@ class KernelTable(Table):
         if len(x) > _SORT_ABOVE:
             # In table order, by (side, n, tau node, sigma): the stencils of neighbouring
             # points share cache lines (this halves the loop's time on 1e6 random points).
-            tau = layout.kappa_coordinate(kappa, self._c.kappa0, self._c.kappa1)
-            node = np.floor((tau - axes[1, 0]) / axes[1, 1])
-            sigma = (layout.mach_coordinate(mach) - axes[2, 0]) / axes[2, 1]
-            strip = (x > 0) * len(self._c.n) + n
-            order = np.argsort((strip * len(self._c.tau) + node) * len(self._c.sigma) + sigma)
+            order = compiled.table_order(
+                x, n, kappa, mach, axes, self._compiled_params, len(self._c.n)
+            )
             points = (x[order], n[order], kappa[order], mach[order])
         else:
             order, points = None, (x, n, kappa, mach)

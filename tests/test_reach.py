@@ -157,3 +157,19 @@ def test_damping_of_a_wing_at_low_frequency(table):
     a = _reference_matrix(grid, 2 * 0.005 * grid.strip_width, 0.5, 1.0)
     want = lift_coefficient(grid, np.linalg.solve(a, w))
     assert abs(got.imag - want.imag) <= 1e-5 * abs(want.imag)
+
+
+@pytest.mark.filterwarnings("ignore:.*Section VII:UserWarning")
+@pytest.mark.parametrize(("k", "mach"), [(0.02, 0.5), (0.5, 0.5), (1.0, 0.93), (0.005, 0.0)])
+def test_exact_terms_from_nodes_of_x(table, k, mach):
+    """A grid with more entries than the exact increment has nodes (10 x 40 a half, swept
+    and tapered) takes the terms beyond the table from the increment on nodes of X (off
+    the load strip) and of log |X| (on it): every entry within 2e-6 of the largest, and
+    within 1e-4 of the largest frequency-dependent part (the damping at low kappa)."""
+    grid = Planform.trapezoid(1.0, 0.4, 4.0, 30.0).grid(10, 40, symmetric=True)
+    kappa = 2 * k * grid.strip_width
+    got = normalwash_matrix(grid, table, mach=mach, k=k, ref_chord=1.0)
+    want = _reference_matrix(grid, kappa, mach, 1.0)
+    steady = normalwash_matrix(grid, table, mach=mach, k=0.0, ref_chord=1.0)
+    assert np.abs(got - want).max() <= 2e-6 * np.abs(want).max()
+    assert np.abs(got - want).max() <= 1e-4 * np.abs(want - steady).max()

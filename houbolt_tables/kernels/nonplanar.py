@@ -38,6 +38,9 @@ _PANEL = 8
 NODES, WEIGHTS = np.polynomial.legendre.leggauss(_PANEL)
 _NODES2, _WEIGHTS2 = np.polynomial.legendre.leggauss(2)
 _NODES4, _WEIGHTS4 = np.polynomial.legendre.leggauss(4)
+# The rule on the wake sheet (span_rule at distance 0), in s with t = foot + l s^3.
+_SHEET_NODES, _SHEET_WEIGHTS = np.polynomial.legendre.leggauss(16)
+_SHEET_NODES, _SHEET_WEIGHTS = 0.5 * (_SHEET_NODES + 1.0), 0.5 * _SHEET_WEIGHTS
 _SPAN_ORDERS = (2, 3, 4, 6, 8, 12)
 # Spanwise rules, padded into one array: row r holds the nodes of _SPAN_ORDERS[r].
 SPAN_NODES = np.zeros((len(_SPAN_ORDERS), max(_SPAN_ORDERS)))
@@ -239,10 +242,14 @@ def span_rule(
     panels of at most 4 radians). Nearer, what is left of the kernel after the wake's
     doublet line is taken out still varies on the scale of the distance near the foot
     (logarithmically): 8-point panels growing by 4 from the foot point outwards, and no
-    longer than 4 radians, up to 16 a side (a distance down to 1e-9 of the width).
+    longer than 4 radians, up to 16 a side (a distance down to 1e-9 of the width). On the
+    line's own wake sheet (distance 0: receiver and line in one plane, the receiver's
+    foot on the line), :func:`_sheet_rule`.
     """
     turn = 2.0 * half * rate
     longest = 4.0 / max(rate, 1e-300)
+    if distance == 0.0:
+        return _sheet_rule(foot, half, longest, nodes, weights, t, w)
     if distance > 0.2 * half and turn <= 8.0:
         row = _span_order(distance, half)
         for r, limit in enumerate((0.5, 1.0, 2.0, 4.0, 6.0)):
@@ -273,6 +280,39 @@ def span_rule(
             a = b
             step = min(4.0 * step, longest)
             panels += 1
+    return count
+
+
+@numba.njit(cache=True)
+def _sheet_rule(foot, half, longest, nodes, weights, t, w):
+    """:func:`span_rule` for a receiver on the line's wake sheet, its foot inside the line.
+
+    There what is left of the kernel (:func:`_sheet_residual`) is smooth but for terms
+    in log r1 at the foot: on each side the first piece (at most ``longest``) takes the
+    substitution t = foot + l s^3, which leaves s^2 log s, with 16 Gauss nodes in s, and
+    the rest 8-point panels of at most ``longest`` (4 radians of phase), at most 14.
+    """
+    count = 0
+    for side in (-1.0, 1.0):
+        length = (side * half - foot) * side
+        if length <= 0.0:
+            continue
+        first = min(length, longest)
+        for q in range(_SHEET_NODES.size):
+            sq = _SHEET_NODES[q]
+            t[count] = foot + side * first * sq**3
+            w[count] = 3.0 * first * sq * sq * _SHEET_WEIGHTS[q]
+            count += 1
+        rest = length - first
+        pieces = min(math.ceil(rest / longest), 14) if rest > 0.0 else 0
+        for p in range(pieces):
+            a = first + rest * p / pieces
+            b = first + rest * (p + 1) / pieces
+            mid, rad = 0.5 * (a + b), 0.5 * (b - a)
+            for q in range(nodes.size):
+                t[count] = foot + side * (mid + rad * nodes[q])
+                w[count] = rad * weights[q]
+                count += 1
     return count
 
 
@@ -359,7 +399,9 @@ def add_strip(
         na = math.sqrt(dx * dx + ha2)
         nb = math.sqrt(dx * dx + hb2)
         bound = length * (ey * (ray / na - rby / nb) + ez * (raz / na - rbz / nb))
-        bound *= dx * turn / (cross0 * cross0 + dx * dx * length * length)
+        lever = cross0 * cross0 + dx * dx * length * length
+        # A receiver on the bound leg's own line, beyond it: no velocity from that leg.
+        bound = bound * dx * turn / lever if lever > 0.0 else 0.0
         steady = bound + (1.0 + dx / nb) * leg_b - (1.0 + dx / na) * leg_a
         row[box_col[j]] += (
             _factor(j, px, box_x, box_coeff, sign, covered_strip, lam, x_cover) * steady
@@ -405,6 +447,8 @@ def add_strip(
         i0 = 0j
         j0 = 0j
         i0_zero = complex(math.nan)
+        i0_far = 0j
+        u_far = t_far = 0.0
         u_prev = 0.0
         t_prev = 0.0
         for j in range(last - 1, first - 1, -1):
@@ -414,9 +458,16 @@ def add_strip(
             t1_ = math.asinh(u1)
             if t2 == 0.0 and u1 < 0.0:
                 # On the wake sheet, in the sender's plane: the residual in closed form.
+                # Boxes further upstream have larger -u1: I0 there is the last one's
+                # less the segment between.
                 if math.isnan(i0_zero.real):
                     i0_zero = tail_integrals(0.0, k1, nodes, weights)[0]
-                i0_far = tail_integrals(-u1, k1, nodes, weights)[0]
+                    i0_far = tail_integrals(-u1, k1, nodes, weights)[0]
+                else:
+                    i0_far -= segment_integrals(
+                        -t_far, -t1_, u_far, -u1, k1, nodes, weights, fewest
+                    )[0]
+                u_far, t_far = -u1, t1_
                 dk = _sheet_residual(i0_zero, i0_far, u1, k1, r1, big_r, mach, t1, x0,
                                      omega_over_u)  # fmt: skip
                 row[box_col[j]] += (

@@ -570,3 +570,135 @@ def mirror_rows(rows, mirror, out):
         source = mirror[i]
         for j in range(out.shape[1]):
             out[i, j] = out[source, mirror[j]]
+
+
+# Beyond the table: the exact kernel on nodes of X --------------------------------------
+# Entries the table does not cover (strip offsets or |X| beyond it, or every entry at a
+# kappa or M beyond it or below EXACT_BELOW) come from the exact kernel. Off the load strip
+# they are smooth in X as the table's are, so the same device applies: the exact
+# increment D = (F - F_steady) exp(-i a X) is computed once on uniform nodes of X for
+# each n (each side from X = 0), and an entry is a six-point stencil there times its row
+# and column phases, plus the steady closed form. Interpolating the increment, not F,
+# keeps the error relative to F - F(kappa = 0): the damping stays exact at low kappa.
+
+#: Node spacing of D, in strip widths: beta times D_STEP for n <= 3, 2 D_STEP for n <= 9,
+#: then 0.4 D_STEP n (D varies on the scale of beta n), at most 0.19 beta^2 / (kappa M)
+#: (the residual acoustic phase) and 0.2 (1 + M) / kappa (the wake's phase left after the
+#: dephasing) (:func:`d_step`). Six-point interpolation on these nodes keeps a matrix
+#: within 2e-6 of its largest entry and of its largest frequency-dependent part
+#: (tests/test_reach.py).
+D_STEP = 0.05
+
+
+@numba.njit(cache=True, inline="always")
+def d_step(n, kappa, mach):
+    """Node spacing of D on strip offset n at (kappa, M) (:data:`D_STEP`)."""
+    # The kernel's scale in X is beta n (R = sqrt(X^2 + beta^2 n^2)).
+    step = (D_STEP if n <= 3 else 2.0 * D_STEP if n <= 9 else 0.4 * D_STEP * n) * math.sqrt(
+        1.0 - mach * mach
+    )
+    if kappa * mach > 0:
+        step = min(step, 0.19 * (1.0 - mach * mach) / (kappa * mach))
+    if kappa > 0:
+        step = min(step, 0.2 * (1.0 + mach) / kappa)
+    return step
+
+
+@numba.njit(cache=True)
+def d_layout(x_hi, n_lo, n_hi, kappa, mach):
+    """Nodes of D for n = ``n_lo`` .. ``n_hi`` (>= 1; none for the others) to reach
+    ``x_hi``: per n its ``count`` of nodes a side (X = 0 included), its ``step`` and the
+    ``start`` of its 2 count - 1 nodes X = (k - count + 1) step in one flat array of
+    ``start[-1]``."""
+    counts = np.zeros(n_hi + 1, np.int64)
+    steps = np.ones(n_hi + 1)
+    starts = np.zeros(n_hi + 2, np.int64)
+    for n in range(1, n_hi + 1):
+        if n >= n_lo:
+            steps[n] = d_step(n, kappa, mach)
+            counts[n] = math.ceil(x_hi / steps[n]) + 4  # centred stencils up to x_hi
+        starts[n + 1] = starts[n] + max(2 * counts[n] - 1, 0)
+    return counts, steps, starts
+
+
+@numba.njit(cache=True, inline="always")
+def _beyond_entry(x, n, i, j, beta2, d, counts, steps, starts, row_phase, column_phase):
+    """F(x, n) of :func:`fill_beyond`'s entry (i, j), n >= 1."""
+    side = 1 if x > 0 else 0
+    count, step = counts[n], steps[n]
+    base = starts[n] + (count - 1 if side else 0)
+    start = 0.0 if side else -(count - 1) * step
+    first, w0, w1, w2, w3, w4, w5 = _stencil6((x - start) / step, count)
+    k = base + first
+    t = (
+        d[k] * w0 + d[k + 1] * w1 + d[k + 2] * w2
+        + d[k + 3] * w3 + d[k + 4] * w4 + d[k + 5] * w5
+    )  # fmt: skip
+    return t * row_phase[side, i] * column_phase[side, j] + _strip_average(x, n, beta2)
+
+
+@numba.njit(cache=True, parallel=True)
+def fill_beyond(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, mach,
+                d, counts, steps, starts, row_phase, column_phase, cover, out):  # fmt: skip
+    """Add to ``out[i, j]`` (i in ``rows``) ``coeff[j]`` times the terms of :func:`fill`'s
+    entry beyond ``cover`` (n > cover[0] or |X| > cover[1]) off the load strip (n >= 1),
+    from D (:func:`d_layout`'s flat nodes ``d``); arguments as :func:`fill`. Terms on the
+    load strip (n = 0) beyond ``cover`` are the caller's."""
+    beta2 = 1.0 - mach * mach
+    blocks = len(column_runs) - 1
+    for task in numba.prange((len(row_runs) - 1) * blocks):
+        a, b = task // blocks, task % blocks
+        for r, j in np.ndindex(row_runs[a + 1] - row_runs[a], column_runs[b + 1] - column_runs[b]):
+            i = rows[row_runs[a] + r]
+            j = column_runs[b] + j
+            x = (xd[i] - xl[j]) / lam
+            value = 0j
+            n = abs(sd[i] - sl[j])
+            if n > 0 and (n > cover[0] or abs(x) > cover[1]):
+                value = _beyond_entry(x, n, i, j, beta2, d, counts, steps, starts, row_phase,
+                                      column_phase)  # fmt: skip
+            if image_sign != 0.0:
+                n = sd[i] + sl[j] + 1
+                if n > cover[0] or abs(x) > cover[1]:
+                    value += image_sign * _beyond_entry(
+                        x, n, i, j, beta2, d, counts, steps, starts, row_phase, column_phase
+                    )  # fmt: skip
+            out[i, j] += coeff[j] * value
+
+
+#: On the load strip (n = 0) the increment D is smooth in u = log |X| (the kernel's load
+#: singularity is in the steady part): nodes of this step in u, each side, while the wake's
+#: phase turns by at most 0.2 radians from one to the next (otherwise entry by entry).
+D_LOG_STEP = 0.03
+
+
+@numba.njit(cache=True, parallel=True)
+def fill_load_strip(rows, row_runs, column_runs, xd, sd, xl, sl, lam, coeff, mach, d0, u_lo,
+                    row_phase, column_phase, cover, out):  # fmt: skip
+    """Add to ``out[i, j]`` the load-strip terms (n = 0) beyond ``cover`` from D on nodes
+    u = u_lo + k D_LOG_STEP of log |X| (``d0`` (2, count): upstream, downstream); the
+    other arguments as :func:`fill_beyond`."""
+    beta2 = 1.0 - mach * mach
+    count = d0.shape[1]
+    blocks = len(column_runs) - 1
+    for task in numba.prange((len(row_runs) - 1) * blocks):
+        a, b = task // blocks, task % blocks
+        if sd[rows[row_runs[a]]] != sl[column_runs[b]]:
+            continue
+        for r, j in np.ndindex(row_runs[a + 1] - row_runs[a], column_runs[b + 1] - column_runs[b]):
+            i = rows[row_runs[a] + r]
+            j = column_runs[b] + j
+            x = (xd[i] - xl[j]) / lam
+            if cover[0] >= 0 and abs(x) <= cover[1]:
+                continue
+            side = 1 if x > 0 else 0
+            first, w0, w1, w2, w3, w4, w5 = _stencil6(
+                (math.log(abs(x)) - u_lo) / D_LOG_STEP, count
+            )  # fmt: skip
+            row = d0[side]
+            t = (
+                row[first] * w0 + row[first + 1] * w1 + row[first + 2] * w2
+                + row[first + 3] * w3 + row[first + 4] * w4 + row[first + 5] * w5
+            )  # fmt: skip
+            value = t * row_phase[side, i] * column_phase[side, j] + _strip_average(x, 0, beta2)
+            out[i, j] += coeff[j] * value

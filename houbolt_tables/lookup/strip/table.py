@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import warnings
 from pathlib import Path
 from typing import NoReturn
@@ -355,7 +356,7 @@ class KernelTable(Table):
             )  # fmt: skip
         if not steady and (n_max > cover[0] or x_reach > cover[1]):
             _add_exact(out, (xd, sd, xl, sl), rows, image_sign, strip_width, coeff, kappa,
-                       mach, cover)  # fmt: skip
+                       mach, cover, n_max, self._domain["x"][0])  # fmt: skip
 
     def _fill_tabulated(
         self, out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, n_max, x_hi, cover
@@ -495,14 +496,80 @@ _SORT_ABOVE = 1 << 12
 _PLANE_ABOVE = 1 << 11
 
 
-def _add_exact(out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, cover) -> None:
+def _add_exact(
+    out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, cover, n_hi, x_lo
+) -> None:
     """Add to :meth:`KernelTable.fill_matrix`'s rows the terms beyond ``cover`` (n, |X|;
-    negative: all), by the exact kernel in the grid's plane: strip s centred at
-    eta = (s + 1/2) lambda, its image at -eta."""
+    negative: all; ``n_hi`` the largest n, ``x_lo`` the smallest |X| the load strip may
+    have) by the exact kernel: off the load strip from
+    its increment on nodes of X (:func:`houbolt_tables.lookup.compiled.fill_beyond`)
+    where those are fewer than the entries, and on the load strip, or everywhere
+    otherwise, entry by entry."""
+    from houbolt_tables.kernels.steady import steady_kbar
+    from houbolt_tables.lookup import compiled
+
+    xd, sd, xl, sl = boxes
+    x_hi = max(abs(xd.max() - xl.min()), abs(xd.min() - xl.max())) / strip_width
+    # Only offsets beyond the cover need nodes, unless some |X| is beyond it too.
+    n_lo = 1 if cover[0] < 0 or x_hi > cover[1] else int(cover[0]) + 1
+    counts, steps, starts = compiled.d_layout(x_hi, n_lo, n_hi, float(kappa), float(mach))
+    entries = len(rows) * len(xl) * (2 if image_sign else 1)
+    if n_hi < n_lo or starts[-1] * _NODE_COST > entries:
+        _add_by_kernel(out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, cover)
+        return
+    n = np.repeat(np.arange(n_hi + 1), np.maximum(2 * counts - 1, 0))
+    k = np.arange(len(n)) - starts[n]
+    x = (k - counts[n] + 1) * steps[n]
+    slopes = np.array([kappa * mach / (1 - mach), -kappa * mach / (1 + mach)])
+    d = strip_kernel(x, n, np.full(len(x), kappa), np.full(len(x), mach)) - steady_kbar(x, n, mach)
+    d *= np.exp(-1j * slopes[(x > 0).astype(int)] * x)
+    row_phase = np.exp(1j * slopes[:, None] * (xd / strip_width))
+    column_phase = np.exp(-1j * slopes[:, None] * (xl / strip_width))
+    compiled.fill_beyond(
+        rows, _runs(sd[rows]), _runs(sl), xd, sd, xl, sl, float(strip_width),
+        float(image_sign), coeff, float(mach), d, counts, steps, starts, row_phase,
+        column_phase, cover, out,
+    )  # fmt: skip
+    if not (cover[0] < 0 or x_hi > cover[1]):
+        return
+    # The load strip's terms beyond the cover: from nodes of log |X| while the wake's phase
+    # turns slowly enough between them, else entry by entry.
+    if kappa * x_hi * compiled.D_LOG_STEP / (1 + mach) <= 0.2:
+        u = np.log(x_lo) + compiled.D_LOG_STEP * np.arange(
+            -3, math.ceil(np.log(x_hi / x_lo) / compiled.D_LOG_STEP) + 4
+        )
+        x = np.concatenate([-np.exp(u), np.exp(u)])
+        zero = np.zeros(len(x), np.int64)
+        d0 = strip_kernel(x, zero, np.full(len(x), kappa), np.full(len(x), mach))
+        d0 = (d0 - steady_kbar(x, zero, mach)) * np.exp(-1j * slopes[(x > 0).astype(int)] * x)
+        compiled.fill_load_strip(
+            rows, _runs(sd[rows]), _runs(sl), xd, sd, xl, sl, float(strip_width), coeff,
+            float(mach), d0.reshape(2, -1), float(u[0]), row_phase, column_phase, cover, out,
+        )  # fmt: skip
+    else:
+        for strip in np.unique(sd[rows]):
+            own = rows[sd[rows] == strip]
+            senders = np.flatnonzero(sl == strip)
+            _add_by_kernel(out, (xd, sd, xl, sl), own, 0.0, strip_width, coeff, kappa, mach,
+                           cover, senders)  # fmt: skip
+
+
+#: What one node of the exact increment costs against one entry of the exact kernel's
+#: matrix (measured: about 1.3 against 0.5 microseconds, the nodes taken one by one).
+_NODE_COST = 3.0
+
+
+def _add_by_kernel(
+    out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, cover, senders=None
+) -> None:
+    """Add the terms beyond ``cover`` by the exact kernel, entry by entry, in the grid's
+    plane (strip s centred at eta = (s + 1/2) lambda, its image at -eta), for the loaded
+    boxes ``senders`` (all by default)."""
     from houbolt_tables.kernels import nonplanar
 
     xd, sd, xl, sl = boxes
-    order = np.lexsort((xl, sl))
+    senders = np.arange(len(xl)) if senders is None else senders
+    order = senders[np.lexsort((xl[senders], sl[senders]))]
     starts = np.flatnonzero(np.r_[True, sl[order][1:] != sl[order][:-1]])
     first = np.r_[starts, len(order)].astype(np.int64)
     centre = (sl[order][starts] + 0.5) * strip_width

@@ -127,9 +127,11 @@ def _wake_weight(x, n, handover, power):
     return 1.0 / (1.0 + ratio)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, fastmath=True)
 def _points(first, last, x, n, kappa, mach, values, bridge, wake, axes, params, out):
-    """Points ``first .. last - 1`` of :func:`lookup` (six-point stencils on every axis)."""
+    """Points ``first .. last - 1`` of :func:`lookup` (six-point stencils on every axis;
+    fastmath: the sums may be reordered, which moves results by rounding only, and the
+    points are checked finite before)."""
     kappa0, kappa1, x_near, handover, power = params[0], params[1], params[2], params[3], params[4]
     scale = 1.0 / axes[:, 1]
     size = axes[:, 2].astype(np.int64)
@@ -247,22 +249,23 @@ def lookup(x, n, kappa, mach, values, bridge, wake, axes, params, out) -> None:
     run(x, n, kappa, mach, values, bridge, wake, axes, params, out)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, parallel=True)
 def table_order(x, n, kappa, mach, axes, params, strips):
     """A permutation of the points into table order, by (side, n, tau cell, sigma cell):
-    neighbouring points then share their stencils' cache lines. A counting sort, two
-    passes over the points (``strips``: the table's count of n; ``axes``, ``params`` as
-    for :func:`lookup`)."""
+    neighbouring points then share their stencils' cache lines. A counting sort: the keys
+    on all cores, then two passes (``strips``: the table's count of n; ``axes``,
+    ``params`` as for :func:`lookup`)."""
     kappa0, kappa1 = params[0], params[1]
     taus, sigmas = int(axes[1, 2]), int(axes[2, 2])
     keys = np.empty(len(x), np.int64)
-    counts = np.zeros(2 * strips * taus * sigmas + 1, np.int64)
-    for p in range(len(x)):
+    for p in numba.prange(len(x)):
         tau = math.asinh(kappa[p] / kappa0) + kappa[p] / kappa1
         jt = min(max(int((tau - axes[1, 0]) / axes[1, 1]), 0), taus - 1)
         js = min(max(int((math.atanh(mach[p]) - axes[2, 0]) / axes[2, 1]), 0), sigmas - 1)
         strip = (strips if x[p] > 0 else 0) + n[p]
         keys[p] = (strip * taus + jt) * sigmas + js
+    counts = np.zeros(2 * strips * taus * sigmas + 1, np.int64)
+    for p in range(len(x)):
         counts[keys[p] + 1] += 1
     for k in range(1, counts.size):
         counts[k] += counts[k - 1]

@@ -146,8 +146,16 @@ def _cmd_info(args: argparse.Namespace) -> int:
     print(f"format          {attrs['format']} {attrs['format_version']}")
     print(f"table version   {table.version}")
     print(f"conventions     {attrs['conventions']}")
-    for axis, (lo, hi) in table.domain.items():
+    # The file's domain; a 3-D table's lookups reach beyond it by the exact kernel.
+    tabulated = table.tabulated
+    for axis, (lo, hi) in tabulated.items():
         print(f"domain {axis:<8} [{lo:g}, {hi:g}]")
+    if tabulated != table.domain:
+        reach = ", ".join(
+            f"{axis} [{lo:g}, {hi:g}]" for axis, (lo, hi) in table.domain.items()
+            if (lo, hi) != tabulated[axis]
+        )  # fmt: skip
+        print(f"reach           {reach} (beyond the table: the exact kernel)")
     print(f"interpolation   {attrs['interpolation']}")
     print(f"measured error  {attrs['interpolation_error']}")
     print("checksums       ok (data arrays; manifest where present)")

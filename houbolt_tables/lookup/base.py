@@ -77,6 +77,11 @@ class Table:
         return dict(self._domain)
 
     @property
+    def tabulated(self) -> dict[str, tuple[float, float]]:
+        """The domain the file tabulates: :attr:`domain`, unless lookups reach beyond it."""
+        return dict(self._domain)
+
+    @property
     def stated_error(self) -> dict:
         """The interpolation error the generator measured and stored in the file."""
         return json.loads(self._c.attrs["interpolation_error"])

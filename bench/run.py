@@ -108,10 +108,12 @@ def _sweep(table) -> dict:
     """A flutter sweep: Q of 10 modes at 20 k on 1,600 boxes (the swept wing's half grid,
     50 x 32, symmetric: 32 strips per half is the shipped table's limit) in one call, its
     parts per k (the matrix, i.e. the lookups; its LU factorization; the solves with the
-    work sums), and a p-k sweep over those forces at 50 velocities."""
+    work sums; the matrix as the sweep builds it, from an assembly made once, and as one
+    normalwash_matrix call), and a p-k sweep over those forces at 50 velocities."""
     from scipy.linalg import lu_factor, lu_solve
 
     from houbolt_tables import Modes, Planform, generalized_aero_forces, normalwash_matrix
+    from houbolt_tables.aero.normalwash import MatrixAssembly
 
     grid = Planform.trapezoid(*WINGS["swept"][1]).grid(50, 32, symmetric=True)
     s, chord = 1.0, 1.0
@@ -126,7 +128,10 @@ def _sweep(table) -> dict:
     ks = np.linspace(0.0, 0.6, 20)
     total, _ = _timed(generalized_aero_forces, modes, table, mach=0.5, k=ks, ref_chord=chord)
     k = float(ks[10])
-    matrix_seconds, matrix = _timed(normalwash_matrix, grid, table, mach=0.5, k=k, ref_chord=chord)
+    call_seconds, matrix = _timed(normalwash_matrix, grid, table, mach=0.5, k=k, ref_chord=chord)
+    # What the sweep pays per k: the geometry and checks are the assembly's, done once.
+    assembly = MatrixAssembly(grid, table, mach=0.5, k=ks, ref_chord=chord)
+    matrix_seconds = min(_timed(assembly.matrix, 0.5, k)[0] for _ in range(2))
     lu_seconds, lu = _timed(lu_factor, matrix)
     w = modes.downwash(k, chord)
     solve_seconds, _ = _timed(lu_solve, lu, w)
@@ -157,6 +162,7 @@ def _sweep(table) -> dict:
         "pk_sweep_target_seconds": 10.0,
         "per_k_seconds": total / len(ks),
         "per_k_matrix_seconds": matrix_seconds,
+        "normalwash_matrix_call_seconds": call_seconds,
         "per_k_lu_seconds": lu_seconds,
         "per_k_solve_seconds": solve_seconds,
         "matrix_over_lu": matrix_seconds / lu_seconds,

@@ -77,18 +77,20 @@ def _mirror(grid: BoxGrid) -> NDArray[np.int64] | None:
 
 def _lattice_plan(
     grid: BoxGrid, lattice: tuple[NDArray, NDArray, NDArray], image: bool
-) -> tuple[NDArray, NDArray, NDArray]:
+) -> tuple[NDArray, NDArray, NDArray, NDArray]:
     """Distinct lookups (X, n) of a grid whose strips all have the same boxes
-    (:func:`_lattice`), and for each pair of strips (r, s) the index of its block of m x m
-    lookups: an entry depends only on the pair of strips and the pair of chordwise
-    positions, so the distinct lookups are known without a search."""
+    (:func:`_lattice`), for each pair of strips (r, s) the index of its block of lookups,
+    and for each pair of chordwise positions (a, b) its X's place in the block: an entry
+    depends only on the pair of strips and its X, so the distinct lookups are known
+    without a search (equal boxes give 2m - 1 distinct X of the m x m pairs)."""
     strips, xl, xd = lattice
-    chord_x = ((xd[:, None] - xl[None, :]) / grid.strip_width).ravel()
+    chord_x, place = np.unique((xd[:, None] - xl[None, :]) / grid.strip_width, return_inverse=True)
     pair = strips[:, None] + strips[None, :] + 1 if image else strips[:, None] - strips[None, :]
     values, which = np.unique(np.abs(pair), return_inverse=True)
     xs = np.tile(chord_x, len(values))
     ns = np.repeat(values, len(chord_x))
-    return xs, ns, which.reshape(pair.shape).astype(np.int64)
+    which = which.reshape(pair.shape).astype(np.int64)
+    return xs, ns, which, place.reshape(len(xd), len(xl)).astype(np.int64)
 
 
 def _extremes(xs: NDArray, ns: NDArray) -> tuple[int, float, float, float]:
@@ -345,7 +347,7 @@ class MatrixAssembly:
         self._weight = 0.5 * grid.chords / grid.strip_width
         if self._lattice is not None:
             self._plans = [_lattice_plan(grid, self._lattice, image) for image in self._images]
-            extremes = [_extremes(xs, ns) for xs, ns, _ in self._plans]
+            extremes = [_extremes(xs, ns) for xs, ns, _, _ in self._plans]
         else:
             self._boxes = (
                 grid.downwash_points[:, 0],
@@ -388,11 +390,11 @@ class MatrixAssembly:
         kappa = 2.0 * k * grid.strip_width / self._ref_chord
         if self._lattice is not None:
             terms = zip(self._signs, self._plans, strict=True)
-            for term, (sign, (xs, ns, which)) in enumerate(terms):
+            for term, (sign, (xs, ns, which, place)) in enumerate(terms):
                 # Steady: the closed form (eqs 45, 68) is exact and needs no table.
                 f = table.kbar(xs, ns, kappa, mach) if kappa > 0 else steady_kbar(xs, ns, mach)
                 coeff = sign * self._weight + 0j
-                compiled.lattice_fill(f.astype(complex), which, coeff, term > 0, out)
+                compiled.lattice_fill(f.astype(complex), which, place, coeff, term > 0, out)
             return
         # The image term in the same pass: it shares each entry's X and block.
         table.fill_matrix(

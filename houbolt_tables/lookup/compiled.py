@@ -127,11 +127,11 @@ def _wake_weight(x, n, handover, power):
     return 1.0 / (1.0 + ratio)
 
 
-@numba.njit(cache=True, fastmath=True)
+@numba.njit(cache=True)
 def _points(first, last, x, n, kappa, mach, values, bridge, wake, axes, params, out):
-    """Points ``first .. last - 1`` of :func:`lookup` (six-point stencils on every axis;
-    fastmath: the sums may be reordered, which moves results by rounding only, and the
-    points are checked finite before)."""
+    """Points ``first .. last - 1`` of :func:`lookup` (six-point stencils on every axis).
+    Not fastmath: it would be 12 % faster, but a point's value would then depend on the
+    path that computed it (one point or many), by rounding."""
     kappa0, kappa1, x_near, handover, power = params[0], params[1], params[2], params[3], params[4]
     scale = 1.0 / axes[:, 1]
     size = axes[:, 2].astype(np.int64)
@@ -433,20 +433,22 @@ def plane_points(x, n, kappa, mach, plane, bridge, wake_n, axes, orders, params,
 
 
 @numba.njit(cache=True, parallel=True)
-def lattice_fill(f, which, coeff, add, out):
-    """``out[r m + a, s m + b] (+)= coeff[s m + b] f[(which[r, s] m + a) m + b]`` (added with
-    ``add``, else set): the matrix of a grid whose S strips all have the same m boxes, from
-    the lookups of each distinct strip pair ``which[r, s]`` (m x m chordwise pairs each)."""
+def lattice_fill(f, which, place, coeff, add, out):
+    """``out[r m + a, s m + b] (+)= coeff[s m + b] f[which[r, s] U + place[a, b]]`` (added
+    with ``add``, else set): the matrix of a grid whose S strips all have the same m boxes,
+    from the lookups of each distinct strip pair ``which[r, s]``, U of them each (the
+    distinct X; ``place[a, b]``: that of chordwise pair (a, b))."""
     strips = which.shape[0]
     m = out.shape[0] // strips
+    distinct = len(f) // (which.max() + 1)
     for task in numba.prange(strips * m):
         r, a = task // m, task % m
         i = r * m + a
         for s in range(strips):
-            base = (which[r, s] * m + a) * m
+            base = which[r, s] * distinct
             for b in range(m):
                 j = s * m + b
-                value = coeff[j] * f[base + b]
+                value = coeff[j] * f[base + place[a, b]]
                 out[i, j] = out[i, j] + value if add else value
 
 

@@ -501,10 +501,10 @@ def _add_exact(
 ) -> None:
     """Add to :meth:`KernelTable.fill_matrix`'s rows the terms beyond ``cover`` (n, |X|;
     negative: all; ``n_hi`` the largest n, ``x_lo`` the smallest |X| the load strip may
-    have) by the exact kernel: off the load strip from
-    its increment on nodes of X (:func:`houbolt_tables.lookup.compiled.fill_beyond`)
-    where those are fewer than the entries, and on the load strip, or everywhere
-    otherwise, entry by entry."""
+    have) by the exact kernel: from its increment on nodes of X off the load strip
+    (:func:`houbolt_tables.lookup.compiled.fill_beyond`) and of log |X| on it
+    (:func:`houbolt_tables.lookup.compiled.fill_load_strip`), where the nodes are fewer
+    than the entries; otherwise entry by entry (:func:`_add_by_kernel`)."""
     from houbolt_tables.kernels.steady import steady_kbar
     from houbolt_tables.lookup import compiled
 

@@ -76,8 +76,10 @@ def test_lists_give_each_pair(table):
     assert q.shape == (2, 3, 3, 3)
     for a, m in enumerate(machs):
         for b, k in enumerate(ks):
-            aero = AeroMatrix(grid, table, mach=m, k=k, ref_chord=1.0)
-            np.testing.assert_allclose(q[a, b], aero.generalized_forces(modes), rtol=1e-12)
+            want = AeroMatrix(grid, table, mach=m, k=k, ref_chord=1.0).generalized_forces(modes)
+            # The sweep factorizes the transpose in place: the same Q to rounding (the
+            # roll-heave terms are rounding-size zeros).
+            np.testing.assert_allclose(q[a, b], want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
     assert generalized_aero_forces(modes, table, mach=0.7, k=ks, ref_chord=1.0).shape == (3, 3, 3)
     one = generalized_aero_forces(modes, table, mach=0.7, k=0.2, ref_chord=1.0)
     np.testing.assert_array_equal(one, q[1, 1])

@@ -92,10 +92,15 @@ def generalized_aero_forces(
         modes.grid, table, mach=machs, k=ks, ref_chord=ref_chord, antisymmetric=antisymmetric
     )
     out = np.empty((len(machs), len(ks), modes.count, modes.count), dtype=complex)
+    # One matrix buffer for all (M, k), factorized in place: a fresh one would cost its
+    # page faults each time. LAPACK works on Fortran order, which the C-ordered matrix is
+    # as its transpose: factorize A^T and solve with its transpose (trans=1).
+    matrix = np.empty((modes.grid.size, modes.grid.size), dtype=complex)
     for a, m in enumerate(machs):
         for b, kb in enumerate(ks):
-            lu = lu_factor(assembly.matrix(m, kb), overwrite_a=True, check_finite=False)
-            dcp = lu_solve(lu, modes.downwash(kb, ref_chord), check_finite=False)
+            assembly.fill(matrix, m, kb)
+            lu = lu_factor(matrix.T, overwrite_a=True, check_finite=False)
+            dcp = lu_solve(lu, modes.downwash(kb, ref_chord), trans=1, check_finite=False)
             out[a, b] = modelled_work(modes, dcp)
     if np.ndim(mach) == 0:
         out = out[0]

@@ -526,6 +526,14 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
     for task in numba.prange((len(row_runs) - 1) * blocks):
         a, b = task // blocks, task % blocks
         w = np.empty(_MAX_ORDER)
+        n1 = abs(sd[rows[row_runs[a]]] - sl[column_runs[b]])
+        n2 = sd[rows[row_runs[a]]] + sl[column_runs[b]] + 1
+        if g.shape[1] > 0 and n1 > 0 and _block_by_g(
+            row_runs[a], row_runs[a + 1], column_runs[b], column_runs[b + 1], n1, n2, rows, xd,
+            xl, lam, image_sign, coeff, kappa, mach, g, counts, row_phase, column_phase,
+            cover, out,
+        ):  # fmt: skip
+            continue
         for r, j in np.ndindex(row_runs[a + 1] - row_runs[a], column_runs[b + 1] - column_runs[b]):
             i = rows[row_runs[a] + r]
             j = column_runs[b] + j
@@ -539,6 +547,44 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
                     wake_n, axes, orders, params, g, counts, row_phase, column_phase, cover, w,
                 )  # fmt: skip
             out[i, j] = coeff[j] * value
+
+
+@numba.njit(cache=True, inline="always")
+def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, coeff, kappa, mach, g,
+                counts, row_phase, column_phase, cover, out):  # fmt: skip
+    """One block of :func:`fill` off the load strip (offsets ``n1`` and, for the image,
+    ``n2``) from G, when both terms are covered and share G's node step (the common case:
+    one stencil serves both, and one phase factor); False (nothing done) otherwise."""
+    image = image_sign != 0.0
+    step = g_step(n1, kappa, mach)
+    if n1 > cover[0] or (image and (n2 > cover[0] or g_step(n2, kappa, mach) != step)):
+        return False
+    count = counts[n1]
+    start = -(count - 1) * step  # X of the first node on the upstream side
+    for r in range(r1 - r0):
+        i = rows[r0 + r]
+        for j in range(c0, c1):
+            x = (xd[i] - xl[j]) / lam
+            if abs(x) > cover[1]:
+                out[i, j] = 0.0
+                continue
+            side = 1 if x > 0 else 0
+            q = x / step if side else (x - start) / step
+            first, w0, w1, w2, w3, w4, w5 = _stencil6(q, count)
+            k = (count - 1 if side else 0) + first
+            row = g[n1]
+            t = (
+                row[k] * w0 + row[k + 1] * w1 + row[k + 2] * w2
+                + row[k + 3] * w3 + row[k + 4] * w4 + row[k + 5] * w5
+            )  # fmt: skip
+            if image:
+                row = g[n2]
+                t += image_sign * (
+                    row[k] * w0 + row[k + 1] * w1 + row[k + 2] * w2
+                    + row[k + 3] * w3 + row[k + 4] * w4 + row[k + 5] * w5
+                )  # fmt: skip
+            out[i, j] = coeff[j] * (t * row_phase[side, i] * column_phase[side, j])
+    return True
 
 
 @numba.njit(cache=True, inline="always")

@@ -73,6 +73,26 @@ def _stencil6(q, size):
 
 
 @numba.njit(cache=True, inline="always")
+def _side_stencil(x, count, step):
+    """The six-point stencil at X = ``x`` on nodes that run from X = 0 with ``step``,
+    ``count`` on each side, stored upstream side first (X = (k - count + 1) step, k <
+    2 count - 1), each side on its own nodes: (index of the first node, six weights)."""
+    side = x > 0
+    start = 0.0 if side else -(count - 1) * step
+    first, w0, w1, w2, w3, w4, w5 = _stencil6((x - start) / step, count)
+    return (count - 1 if side else 0) + first, w0, w1, w2, w3, w4, w5
+
+
+@numba.njit(cache=True, inline="always")
+def _sum6(row, k, w0, w1, w2, w3, w4, w5):
+    """``row[k:k + 6]`` weighted by the six weights."""
+    return (
+        row[k] * w0 + row[k + 1] * w1 + row[k + 2] * w2
+        + row[k + 3] * w3 + row[k + 4] * w4 + row[k + 5] * w5
+    )  # fmt: skip
+
+
+@numba.njit(cache=True, inline="always")
 def _antiderivative(x, y, beta2):
     """As :func:`houbolt_tables.kernels.steady._antiderivative`."""
     r = math.sqrt(x * x + beta2 * y * y)
@@ -177,11 +197,7 @@ def _points(first, last, x, n, kappa, mach, values, bridge, wake, axes, params, 
         c_n = 0.0
         if not near:
             jw, w0, w1, w2, w3, w4, w5 = _stencil6((tau - axes[3, 0]) * scale[3], size[3])
-            row = wake[ni]
-            c_n = (
-                row[jw] * w0 + row[jw + 1] * w1 + row[jw + 2] * w2
-                + row[jw + 3] * w3 + row[jw + 4] * w4 + row[jw + 5] * w5
-            )  # fmt: skip
+            c_n = _sum6(wake[ni], jw, w0, w1, w2, w3, w4, w5)
         out[p] = _decode(complex(t_re, t_im), xp, ni, kp, mp, beta2, c_n, near, handover, power)
 
 
@@ -560,7 +576,6 @@ def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, coeff, ka
     if n1 > cover[0] or (image and (n2 > cover[0] or g_step(n2, kappa, mach) != step)):
         return False
     count = counts[n1]
-    start = -(count - 1) * step  # X of the first node on the upstream side
     for r in range(r1 - r0):
         i = rows[r0 + r]
         for j in range(c0, c1):
@@ -569,20 +584,10 @@ def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, coeff, ka
                 out[i, j] = 0.0
                 continue
             side = 1 if x > 0 else 0
-            q = x / step if side else (x - start) / step
-            first, w0, w1, w2, w3, w4, w5 = _stencil6(q, count)
-            k = (count - 1 if side else 0) + first
-            row = g[n1]
-            t = (
-                row[k] * w0 + row[k + 1] * w1 + row[k + 2] * w2
-                + row[k + 3] * w3 + row[k + 4] * w4 + row[k + 5] * w5
-            )  # fmt: skip
+            k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, count, step)
+            t = _sum6(g[n1], k, w0, w1, w2, w3, w4, w5)
             if image:
-                row = g[n2]
-                t += image_sign * (
-                    row[k] * w0 + row[k + 1] * w1 + row[k + 2] * w2
-                    + row[k + 3] * w3 + row[k + 4] * w4 + row[k + 5] * w5
-                )  # fmt: skip
+                t += image_sign * _sum6(g[n2], k, w0, w1, w2, w3, w4, w5)
             out[i, j] = coeff[j] * (t * row_phase[side, i] * column_phase[side, j])
     return True
 
@@ -599,15 +604,8 @@ def _entry(x, n, i, j, steady, kappa, mach, beta2, plane, bridge, wake_n, axes, 
     if g.shape[1] > 0 and n > 0:
         # Each side's own nodes: a stencil never reaches across X = 0.
         side = 1 if x > 0 else 0
-        count, step = counts[n], g_step(n, kappa, mach)
-        offset = count - 1 if side else 0
-        start = 0.0 if side else -(count - 1) * step
-        first, w0, w1, w2, w3, w4, w5 = _stencil6((x - start) / step, count)
-        row = g[n, offset + first : offset + first + 6]
-        t = (
-            row[0] * w0 + row[1] * w1 + row[2] * w2
-            + row[3] * w3 + row[4] * w4 + row[5] * w5
-        )  # fmt: skip
+        k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, counts[n], g_step(n, kappa, mach))
+        t = _sum6(g[n], k, w0, w1, w2, w3, w4, w5)
         return t * row_phase[side, i] * column_phase[side, j]
     return _plane_value(x, n, kappa, mach, beta2, plane, bridge, wake_n, axes, orders, params, w)
 
@@ -676,15 +674,8 @@ def d_layout(x_hi, n_lo, n_hi, kappa, mach):
 def _beyond_entry(x, n, i, j, beta2, d, counts, steps, starts, row_phase, column_phase):
     """F(x, n) of :func:`fill_beyond`'s entry (i, j), n >= 1."""
     side = 1 if x > 0 else 0
-    count, step = counts[n], steps[n]
-    base = starts[n] + (count - 1 if side else 0)
-    start = 0.0 if side else -(count - 1) * step
-    first, w0, w1, w2, w3, w4, w5 = _stencil6((x - start) / step, count)
-    k = base + first
-    t = (
-        d[k] * w0 + d[k + 1] * w1 + d[k + 2] * w2
-        + d[k + 3] * w3 + d[k + 4] * w4 + d[k + 5] * w5
-    )  # fmt: skip
+    k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, counts[n], steps[n])
+    t = _sum6(d, starts[n] + k, w0, w1, w2, w3, w4, w5)
     return t * row_phase[side, i] * column_phase[side, j] + _strip_average(x, n, beta2)
 
 
@@ -746,10 +737,6 @@ def fill_load_strip(rows, row_runs, column_runs, xd, sd, xl, sl, lam, coeff, mac
             first, w0, w1, w2, w3, w4, w5 = _stencil6(
                 (math.log(abs(x)) - u_lo) / D_LOG_STEP, count
             )  # fmt: skip
-            row = d0[side]
-            t = (
-                row[first] * w0 + row[first + 1] * w1 + row[first + 2] * w2
-                + row[first + 3] * w3 + row[first + 4] * w4 + row[first + 5] * w5
-            )  # fmt: skip
+            t = _sum6(d0[side], first, w0, w1, w2, w3, w4, w5)
             value = t * row_phase[side, i] * column_phase[side, j] + _strip_average(x, 0, beta2)
             out[i, j] += coeff[j] * value

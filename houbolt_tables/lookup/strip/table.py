@@ -330,21 +330,18 @@ class KernelTable(Table):
         :func:`houbolt_tables.normalwash_matrix` does); the table is interpolated to
         (kappa, M) once and each entry costs a stencil along X and its decoding.
         """
-
         xd, sd, xl, sl = (np.ascontiguousarray(a) for a in boxes)
         sd, sl = sd.astype(np.int64), sl.astype(np.int64)
         rows = np.ascontiguousarray(rows, dtype=np.int64)
         coeff = np.ascontiguousarray(coeff, dtype=complex)
         steady = kappa == 0
-        tab = self._tabulated
         x_reach = max(abs(xd.max() - xl.min()), abs(xd.min() - xl.max())) / strip_width
-        x_tab = tab["x"][1] + domain_slack(*tab["x"])
+        # The table's largest |X|, n, kappa and M, widened by the slack (see __init__).
+        x_tab, n_tab, kappa_tab, mach_tab = self._bounds[6:10]
         if steady:  # the closed form (eqs 45, 68): exact everywhere
             cover = np.array([np.inf, np.inf])
-        elif EXACT_BELOW <= kappa <= tab["kappa"][1] + domain_slack(*tab["kappa"]) and mach <= tab[
-            "mach"
-        ][1] + domain_slack(*tab["mach"]):
-            cover = np.array([tab["n"][1], x_tab])
+        elif EXACT_BELOW <= kappa <= kappa_tab and mach <= mach_tab:
+            cover = np.array([n_tab, x_tab])
         else:
             cover = np.array([-1.0, -1.0])
         if cover[0] < 0:
@@ -356,7 +353,7 @@ class KernelTable(Table):
             )  # fmt: skip
         if not steady and (n_max > cover[0] or x_reach > cover[1]):
             _add_exact(out, (xd, sd, xl, sl), rows, image_sign, strip_width, coeff, kappa,
-                       mach, cover, n_max, self._domain["x"][0])  # fmt: skip
+                       mach, cover, n_max, x_reach, self._domain["x"][0])  # fmt: skip
 
     def _fill_tabulated(
         self, out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, n_max, x_hi, cover
@@ -390,9 +387,7 @@ class KernelTable(Table):
                     counts, float(kappa), float(mach), plane, bridge, wake,
                     self._compiled_axes, self._compiled_orders, self._compiled_params,
                 )  # fmt: skip
-                slopes = np.array([kappa * mach / (1 - mach), -kappa * mach / (1 + mach)])
-                row_phase = np.exp(1j * slopes[:, None] * (xd / strip_width))
-                column_phase = np.exp(-1j * slopes[:, None] * (xl / strip_width))
+                _, row_phase, column_phase = _phases(kappa, mach, xd, xl, strip_width)
         compiled.fill(
             rows, _runs(sd[rows]), _runs(sl), xd, sd, xl, sl, float(strip_width), float(image_sign),
             coeff, steady,
@@ -496,20 +491,28 @@ _SORT_ABOVE = 1 << 12
 _PLANE_ABOVE = 1 << 11
 
 
+def _phases(kappa, mach, xd, xl, strip_width) -> tuple[NDArray, NDArray, NDArray]:
+    """The dephasing slopes (a_-, a_+) of G (:mod:`houbolt_tables.lookup.compiled`), and
+    each row's ``exp(i a xd / lambda)`` and each column's ``exp(-i a xl / lambda)``."""
+    slopes = np.array([kappa * mach / (1 - mach), -kappa * mach / (1 + mach)])
+    row_phase = np.exp(1j * slopes[:, None] * (xd / strip_width))
+    column_phase = np.exp(-1j * slopes[:, None] * (xl / strip_width))
+    return slopes, row_phase, column_phase
+
+
 def _add_exact(
-    out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, cover, n_hi, x_lo
+    out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, cover, n_hi, x_hi, x_lo
 ) -> None:
     """Add to :meth:`KernelTable.fill_matrix`'s rows the terms beyond ``cover`` (n, |X|;
-    negative: all; ``n_hi`` the largest n, ``x_lo`` the smallest |X| the load strip may
-    have) by the exact kernel: from its increment on nodes of X off the load strip
-    (:func:`houbolt_tables.lookup.compiled.fill_beyond`) and of log |X| on it
+    negative: all; ``n_hi`` the largest n, ``x_hi`` the largest |X|, ``x_lo`` the smallest
+    |X| the load strip may have) by the exact kernel: from its increment on nodes of X off
+    the load strip (:func:`houbolt_tables.lookup.compiled.fill_beyond`) and of log |X| on it
     (:func:`houbolt_tables.lookup.compiled.fill_load_strip`), where the nodes are fewer
     than the entries; otherwise entry by entry (:func:`_add_by_kernel`)."""
     from houbolt_tables.kernels.steady import steady_kbar
     from houbolt_tables.lookup import compiled
 
     xd, sd, xl, sl = boxes
-    x_hi = max(abs(xd.max() - xl.min()), abs(xd.min() - xl.max())) / strip_width
     # Only offsets beyond the cover need nodes, unless some |X| is beyond it too.
     n_lo = 1 if cover[0] < 0 or x_hi > cover[1] else int(cover[0]) + 1
     counts, steps, starts = compiled.d_layout(x_hi, n_lo, n_hi, float(kappa), float(mach))
@@ -520,11 +523,9 @@ def _add_exact(
     n = np.repeat(np.arange(n_hi + 1), np.maximum(2 * counts - 1, 0))
     k = np.arange(len(n)) - starts[n]
     x = (k - counts[n] + 1) * steps[n]
-    slopes = np.array([kappa * mach / (1 - mach), -kappa * mach / (1 + mach)])
+    slopes, row_phase, column_phase = _phases(kappa, mach, xd, xl, strip_width)
     d = strip_kernel(x, n, np.full(len(x), kappa), np.full(len(x), mach)) - steady_kbar(x, n, mach)
     d *= np.exp(-1j * slopes[(x > 0).astype(int)] * x)
-    row_phase = np.exp(1j * slopes[:, None] * (xd / strip_width))
-    column_phase = np.exp(-1j * slopes[:, None] * (xl / strip_width))
     compiled.fill_beyond(
         rows, _runs(sd[rows]), _runs(sl), xd, sd, xl, sl, float(strip_width),
         float(image_sign), coeff, float(mach), d, counts, steps, starts, row_phase,

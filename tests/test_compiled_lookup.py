@@ -59,6 +59,19 @@ def test_one_point_and_many_agree(ci_table, ci_spec):
     assert np.array_equal(together[::97], alone)
 
 
+def test_scattered_points_with_exact_ones_agree_with_each_alone(ci_table, ci_spec):
+    """Above a few thousand scattered points the table's are sorted into table order and
+    those the exact kernel answers (below EXACT_BELOW, or beyond the table) are put last:
+    each point still gets its own value, bit for bit."""
+    x, n, kappa, mach = random_points(ci_spec, 6000, seed=13)
+    kappa[::7] = EXACT_BELOW / 3
+    n[3::11] = ci_spec.n_max + 2
+    together = ci_table.kbar(x, n, kappa, mach)
+    picked = np.r_[0:6000:89, 3:6000:11 * 9, 0:6000:7 * 13]
+    alone = np.array([ci_table.kbar(x[i], n[i], kappa[i], mach[i]) for i in picked])
+    assert np.array_equal(together[picked], alone)
+
+
 def test_shared_frequency_plane_path_agrees(ci_table, ci_spec):
     """Many points at one (kappa, M) take the plane path (the table interpolated to that
     (kappa, M) first), few the general one: the same kernel to round-off."""

@@ -20,6 +20,9 @@ import math
 
 import numba
 import numpy as np
+from llvmlite import ir
+from numba import types
+from numba.extending import intrinsic
 
 _FOUR_PI = 4.0 * math.pi
 _MAX_ORDER = 8
@@ -147,17 +150,75 @@ def _wake_weight(x, n, handover, power):
     return 1.0 / (1.0 + ratio)
 
 
+@intrinsic
+def _rows_sum(typingctx, data, start, stride_a, stride_b, weights):
+    """``sum over a, b < 6 of weights[6 a + b] data[start + a stride_a + b stride_b + c]``
+    for c < 12, in float64 from float32 ``data`` (1-D): the 36 rows of a point's stencils
+    in tau and sigma, each its six complex64 values along X as 12 floats, summed with the
+    products of their weights. Four lanes at a time (AVX): numba leaves LLVM's SLP
+    vectorizer off (it miscompiled), and as a scalar loop this sum took two thirds of a
+    lookup. Each lane adds its rows in the order a plain loop would, multiplying and
+    adding apart (no fused multiply-add): the same rounding as a loop without fastmath."""
+    lanes = ir.VectorType(ir.DoubleType(), 4)
+    index = ir.IntType(64)
+
+    def codegen(context, builder, signature, args):
+        data_ptr = context.make_array(signature.args[0])(context, builder, args[0]).data
+        weight_ptr = context.make_array(signature.args[4])(context, builder, args[4]).data
+        start, stride_a, stride_b = args[1:4]
+        sums = [ir.Constant(lanes, [0.0] * 4) for _ in range(3)]
+        broadcast = ir.Constant(ir.VectorType(ir.IntType(32), 4), [0] * 4)
+        for a in range(6):
+            for b in range(6):
+                row = builder.add(
+                    start,
+                    builder.add(
+                        builder.mul(stride_a, ir.Constant(index, a)),
+                        builder.mul(stride_b, ir.Constant(index, b)),
+                    ),
+                )
+                weight = builder.load(builder.gep(weight_ptr, [ir.Constant(index, 6 * a + b)]))
+                weight = builder.shuffle_vector(
+                    builder.insert_element(ir.Constant(lanes, ir.Undefined), weight,
+                                           ir.Constant(ir.IntType(32), 0)),
+                    ir.Constant(lanes, ir.Undefined), broadcast,
+                )  # fmt: skip
+                for q in range(3):
+                    four = builder.bitcast(
+                        builder.gep(data_ptr, [builder.add(row, ir.Constant(index, 4 * q))]),
+                        ir.VectorType(ir.FloatType(), 4).as_pointer(),
+                    )
+                    value = builder.fpext(builder.load(four, align=4), lanes)
+                    sums[q] = builder.fadd(sums[q], builder.fmul(weight, value))
+        result = context.get_constant_undef(signature.return_type)
+        for q in range(3):
+            for lane in range(4):
+                element = builder.extract_element(sums[q], ir.Constant(ir.IntType(32), lane))
+                result = builder.insert_value(result, element, 4 * q + lane)
+        return result
+
+    if not (isinstance(data, types.Array) and data.dtype == types.float32 and data.ndim == 1
+            and data.layout == "C"):  # fmt: skip
+        return None
+    return types.UniTuple(types.float64, 12)(data, start, stride_a, stride_b, weights), codegen
+
+
 @numba.njit(cache=True)
 def _points(first, last, x, n, kappa, mach, values, bridge, wake, axes, params, out):
-    """Points ``first .. last - 1`` of :func:`lookup` (six-point stencils on every axis).
-    Not fastmath: it would be 12 % faster, but a point's value would then depend on the
+    """Points ``first .. last - 1`` of :func:`lookup` (six-point stencils on every axis;
+    ``values`` and ``bridge`` as float32, their last axis of 2 floats per value). Not
+    fastmath: it would be 12 % faster, but a point's value would then depend on the
     path that computed it (one point or many), by rounding."""
     kappa0, kappa1, x_near, handover, power = params[0], params[1], params[2], params[3], params[4]
     scale = 1.0 / axes[:, 1]
     size = axes[:, 2].astype(np.int64)
+    strips, taus, sigmas, row, bridge_row = (
+        values.shape[1], values.shape[2], values.shape[3], values.shape[4], bridge.shape[3]
+    )  # fmt: skip
+    flat, flat_bridge = values.ravel(), bridge.ravel()
     wt = np.empty(6)
     ws = np.empty(6)
-    wx = np.empty(6)
+    w36 = np.empty(36)
     for p in range(first, last):
         xp, ni, kp, mp = x[p], n[p], kappa[p], mach[p]
         beta2 = 1.0 - mp * mp
@@ -168,36 +229,26 @@ def _points(first, last, x, n, kappa, mach, values, bridge, wake, axes, params, 
         js, ws[0], ws[1], ws[2], ws[3], ws[4], ws[5] = _stencil6(
             (math.atanh(mp) - axes[2, 0]) * scale[2], size[2]
         )
-        near = abs(xp) < x_near and ni > 0
-        if near:
-            q, axis = xp, 4
-            block = bridge[ni - 1]
-        else:
-            q, axis = math.log(abs(xp)), 0
-            block = values[1 if xp > 0 else 0, ni]
-        jx, wx[0], wx[1], wx[2], wx[3], wx[4], wx[5] = _stencil6(
-            (q - axes[axis, 0]) * scale[axis], size[axis]
-        )
-        # Contracted as interp.tensor does: the last axis (contiguous) first; real and
-        # imaginary parts apart (the weights are real). Constant bounds: unrolled.
-        t_re, t_im = 0.0, 0.0
         for a in range(6):
-            a_re, a_im = 0.0, 0.0
             for b in range(6):
-                row = block[jt + a, js + b]
-                b_re, b_im = 0.0, 0.0
-                for c in range(6):
-                    v = row[jx + c]
-                    b_re += v.real * wx[c]
-                    b_im += v.imag * wx[c]
-                a_re += b_re * ws[b]
-                a_im += b_im * ws[b]
-            t_re += a_re * wt[a]
-            t_im += a_im * wt[a]
+                w36[6 * a + b] = wt[a] * ws[b]
+        near = abs(xp) < x_near and ni > 0
+        q, axis = (xp, 4) if near else (math.log(abs(xp)), 0)
+        jx, w0, w1, w2, w3, w4, w5 = _stencil6((q - axes[axis, 0]) * scale[axis], size[axis])
+        # Contracted in tau and sigma first (the 36 rows, each its six values along X),
+        # then along X; real and imaginary parts apart (the weights are real).
+        if near:
+            start = (((ni - 1) * taus + jt) * sigmas + js) * bridge_row + 2 * jx
+            s = _rows_sum(flat_bridge, start, sigmas * bridge_row, bridge_row, w36)
+        else:
+            start = ((((1 if xp > 0 else 0) * strips + ni) * taus + jt) * sigmas + js) * row
+            s = _rows_sum(flat, start + 2 * jx, sigmas * row, row, w36)
+        t_re = s[0] * w0 + s[2] * w1 + s[4] * w2 + s[6] * w3 + s[8] * w4 + s[10] * w5
+        t_im = s[1] * w0 + s[3] * w1 + s[5] * w2 + s[7] * w3 + s[9] * w4 + s[11] * w5
         c_n = 0.0
         if not near:
-            jw, w0, w1, w2, w3, w4, w5 = _stencil6((tau - axes[3, 0]) * scale[3], size[3])
-            c_n = _sum6(wake[ni], jw, w0, w1, w2, w3, w4, w5)
+            jw, v0, v1, v2, v3, v4, v5 = _stencil6((tau - axes[3, 0]) * scale[3], size[3])
+            c_n = _sum6(wake[ni], jw, v0, v1, v2, v3, v4, v5)
         out[p] = _decode(complex(t_re, t_im), xp, ni, kp, mp, beta2, c_n, near, handover, power)
 
 
@@ -261,35 +312,55 @@ def lookup(x, n, kappa, mach, values, bridge, wake, axes, params, out) -> None:
     out : 1-D complex128
         The result.
     """
+    # Their float32 views, for _rows_sum: no copy (the table's arrays are C-contiguous).
+    values, bridge = (np.ascontiguousarray(a).view(np.float32) for a in (values, bridge))
     run = _parallel if len(x) > _TASK else _points_all
     run(x, n, kappa, mach, values, bridge, wake, axes, params, out)
 
 
 @numba.njit(cache=True, parallel=True)
-def table_order(x, n, kappa, mach, axes, params, strips):
-    """A permutation of the points into table order, by (side, n, tau cell, sigma cell):
-    neighbouring points then share their stencils' cache lines. A counting sort: the keys
-    on all cores, then two passes (``strips``: the table's count of n; ``axes``,
-    ``params`` as for :func:`lookup`)."""
+def table_order(x, n, kappa, mach, exact, axes, params, strips, parts):
+    """The points in table order, by (side, n, tau cell), and those marked ``exact`` last:
+    neighbouring points then share their stencils' cache lines (a tau cell's rows, about
+    80 kB, stay in a core's cache). Returns the permutation, the points permuted (x, n,
+    kappa, M) and how many of them the table answers. A counting sort: the keys and the
+    counts on all cores, then one pass that places each point (``strips``: the table's
+    count of n; ``axes``, ``params`` as for :func:`lookup`; ``parts``: how many the counts
+    are split into, one per core)."""
     kappa0, kappa1 = params[0], params[1]
-    taus, sigmas = int(axes[1, 2]), int(axes[2, 2])
+    taus = int(axes[1, 2])
+    buckets = 2 * strips * taus  # and one more, the last, for the exact kernel's points
     keys = np.empty(len(x), np.int64)
     for p in numba.prange(len(x)):
+        if exact[p]:
+            keys[p] = buckets
+            continue
         tau = math.asinh(kappa[p] / kappa0) + kappa[p] / kappa1
         jt = min(max(int((tau - axes[1, 0]) / axes[1, 1]), 0), taus - 1)
-        js = min(max(int((math.atanh(mach[p]) - axes[2, 0]) / axes[2, 1]), 0), sigmas - 1)
-        strip = (strips if x[p] > 0 else 0) + n[p]
-        keys[p] = (strip * taus + jt) * sigmas + js
-    counts = np.zeros(2 * strips * taus * sigmas + 1, np.int64)
-    for p in range(len(x)):
-        counts[keys[p] + 1] += 1
-    for k in range(1, counts.size):
-        counts[k] += counts[k - 1]
+        keys[p] = ((strips if x[p] > 0 else 0) + n[p]) * taus + jt
+    bounds = np.linspace(0, len(x), parts + 1).astype(np.int64)
+    counts = np.zeros((parts, buckets + 1), np.int64)
+    for part in numba.prange(parts):
+        for p in range(bounds[part], bounds[part + 1]):
+            counts[part, keys[p]] += 1
+    # Each part's first place in each bucket: buckets in order, parts in order within.
+    total = 0
+    for key in range(buckets + 1):
+        for part in range(parts):
+            count = counts[part, key]
+            counts[part, key] = total
+            total += count
+    tabulated = counts[0, buckets]
     order = np.empty(len(x), np.int64)
-    for p in range(len(x)):
-        order[counts[keys[p]]] = p
-        counts[keys[p]] += 1
-    return order
+    xs, ks, ms = np.empty(len(x)), np.empty(len(x)), np.empty(len(x))
+    ns = np.empty(len(x), np.int64)
+    for part in numba.prange(parts):
+        for p in range(bounds[part], bounds[part + 1]):
+            place = counts[part, keys[p]]
+            counts[part, keys[p]] = place + 1
+            order[place] = p
+            xs[place], ns[place], ks[place], ms[place] = x[p], n[p], kappa[p], mach[p]
+    return order, xs, ns, ks, ms, tabulated
 
 
 @numba.njit(cache=True)

@@ -252,6 +252,8 @@ class KernelTable(Table):
         valid, top, near_any, count = compiled.scan(x, n, kappa, mach, bounds, exact)
         if not valid:
             self._refuse(x, n, kappa, mach, bounds is self._table_bounds)
+        if len(x) > _SORT_ABOVE and self._six_point and not _shared(kappa, mach):
+            return self._scattered(x, n, kappa, mach, exact, top, near_any).reshape(shape)
         if count:
             out = np.empty(x.shape, dtype=complex)
             out[exact] = strip_kernel(x[exact], n[exact], kappa[exact], mach[exact])
@@ -268,14 +270,15 @@ class KernelTable(Table):
         and ``near_any`` from :func:`compiled.scan`)."""
         from houbolt_tables.lookup import compiled
 
-        # Only the strips and the bridge these points need are read from the file.
-        values = self._strips(top + 1)
-        bridge = self._bridge_values() if near_any else None
-        if len(x) <= _PLANE_ABOVE or not (np.all(kappa == kappa[0]) and np.all(mach == mach[0])):
+        if len(x) <= _PLANE_ABOVE or not _shared(kappa, mach):
             if not self._six_point:  # the compiled loop's stencils are of six points
                 near = (np.abs(x) < self._compiled_params[2]) & (n > 0)
+                values, bridge = self._arrays(top, near_any)
                 return self._lookup(x, n, kappa, mach, near, values, bridge, None)
-            return self._compiled(x, n, kappa, mach, values, bridge)
+            out = np.empty(x.shape, dtype=complex)
+            self._compiled(x, n, kappa, mach, top, near_any, out)
+            return out
+        values, bridge = self._arrays(top, near_any)
         # Many points at one (kappa, M), as in a matrix: interpolate the table to that
         # (kappa, M) once, then along X per point.
         tau = layout.kappa_coordinate(kappa[:1], self._c.kappa0, self._c.kappa1)
@@ -396,27 +399,44 @@ class KernelTable(Table):
             cover, out,
         )  # fmt: skip
 
-    def _compiled(self, x, n, kappa, mach, values, bridge) -> NDArray[np.complex128]:
-        """Checked points looked up by the compiled loop (:mod:`houbolt_tables.lookup.compiled`)."""
+    def _arrays(self, top, near_any) -> tuple[NDArray[np.complex64], NDArray | None]:
+        """The values and the bridge (None unless ``near_any``) for points whose largest n
+        off the bridge is ``top``: only those strips are read from the file."""
+        return self._strips(top + 1), self._bridge_values() if near_any else None
+
+    def _compiled(self, x, n, kappa, mach, top, near_any, out) -> None:
+        """Checked points inside :attr:`tabulated` looked up by the compiled loop
+        (:mod:`houbolt_tables.lookup.compiled`) into ``out``."""
         from houbolt_tables.lookup import compiled
 
-        axes = self._compiled_axes
-        out = np.empty(x.shape, dtype=complex)
-        if len(x) > _SORT_ABOVE:
-            # In table order, by (side, n, tau node, sigma): the stencils of neighbouring
-            # points share cache lines (this halves the loop's time on 1e6 random points).
-            order = compiled.table_order(
-                x, n, kappa, mach, axes, self._compiled_params, len(self._c.n)
-            )
-            points = (x[order], n[order], kappa[order], mach[order])
-        else:
-            order, points = None, (x, n, kappa, mach)
-        wake = self._c.wake
-        bridge = _NO_BRIDGE if bridge is None else bridge
-        result = out if order is None else np.empty_like(out)
-        compiled.lookup(*points, values, bridge, wake, axes, self._compiled_params, result)
-        if order is not None:
-            out[order] = result
+        values, bridge = self._arrays(top, near_any)
+        compiled.lookup(
+            x, n, kappa, mach, values, _NO_BRIDGE if bridge is None else bridge, self._c.wake,
+            self._compiled_axes, self._compiled_params, out,
+        )  # fmt: skip
+
+    def _scattered(self, x, n, kappa, mach, exact, top, near_any) -> NDArray[np.complex128]:
+        """Many checked points, each with its own (kappa, M): the table's looked up in
+        table order (the stencils of neighbouring points then share cache lines: this
+        halves the loop's time on 1e6 random points), those marked ``exact`` by the exact
+        kernel."""
+        import numba
+
+        from houbolt_tables.lookup import compiled
+
+        order, xs, ns, ks, ms, tabulated = compiled.table_order(
+            x, n, kappa, mach, exact, self._compiled_axes, self._compiled_params, len(self._c.n),
+            numba.get_num_threads(),
+        )  # fmt: skip
+        result = np.empty(x.shape, dtype=complex)
+        if tabulated:
+            head = slice(None, tabulated)
+            self._compiled(xs[head], ns[head], ks[head], ms[head], top, near_any, result[head])
+        if tabulated < len(x):
+            tail = slice(tabulated, None)
+            result[tail] = strip_kernel(xs[tail], ns[tail], ks[tail], ms[tail])
+        out = np.empty_like(result)
+        out[order] = result
         return out
 
     def _lookup(self, x, n, kappa, mach, near, values, bridge, plane) -> NDArray[np.complex128]:
@@ -489,6 +509,11 @@ _SORT_ABOVE = 1 << 12
 #: Points at one (kappa, M) above this many interpolate the table's (kappa, M) plane
 #: first (a few hundred microseconds, then a one-axis stencil per point).
 _PLANE_ABOVE = 1 << 11
+
+
+def _shared(kappa: NDArray, mach: NDArray) -> bool:
+    """Whether all points have one (kappa, M)."""
+    return bool(np.all(kappa == kappa[0]) and np.all(mach == mach[0]))
 
 
 def _phases(kappa, mach, xd, xl, strip_width) -> tuple[NDArray, NDArray, NDArray]:

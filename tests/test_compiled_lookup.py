@@ -67,7 +67,7 @@ def test_scattered_points_with_exact_ones_agree_with_each_alone(ci_table, ci_spe
     kappa[::7] = EXACT_BELOW / 3
     n[3::11] = ci_spec.n_max + 2
     together = ci_table.kbar(x, n, kappa, mach)
-    picked = np.r_[0:6000:89, 3:6000:11 * 9, 0:6000:7 * 13]
+    picked = np.r_[0:6000:89, 3:6000:99, 0:6000:91]
     alone = np.array([ci_table.kbar(x[i], n[i], kappa[i], mach[i]) for i in picked])
     assert np.array_equal(together[picked], alone)
 

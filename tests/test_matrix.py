@@ -201,6 +201,9 @@ def test_large_matrices_through_the_dephased_kernel(table, mach, kappa, monkeypa
         calls.clear()
         got = a / (0.5 * grid.chords / lam)
         assert np.max(np.abs(got - f) / (np.abs(f) + 0.01)) < 1e-6
+        # Far strips, where |F| is far below 0.01, relatively (G's nodes are coarser there).
+        far = n > 9
+        assert np.max(np.abs(got - f)[far] / np.abs(f[far])) < 1e-5
         if symmetric:
             continue
         rng = np.random.default_rng(4)

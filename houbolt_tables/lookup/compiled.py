@@ -426,20 +426,24 @@ def scan(x, n, kappa, mach, bounds, exact):
 # square root, no exponential per entry.
 
 #: Node spacing of G, in strip widths, on the strips next to the load (n <= 3). G is
-#: smoother the farther the strip (its scale there is about n), but not faster than the
-#: residual acoustic phase kappa M (|X| - R) / beta^2 turns near |X| ~ n: the spacing
-#: doubles for n <= 9 and is five times beyond, at most ``0.19 beta^2 / (kappa M)``
-#: (:func:`g_step`). Six-point interpolation on these nodes moves an entry by at most
-#: 6.3e-7 of (|F| + 0.01) from the table's own lookup (measured on n = 1 .. 31, kappa
-#: <= 2, M <= 0.9, near X = 0 too; tests/test_matrix.py), a quarter of the table's error
-#: against the exact kernel.
+#: smoother the farther the strip (its scale there is about n): the spacing doubles for
+#: n <= 9 and beyond is n G_STEP / 2, but at most 0.2 (1 + M) / kappa (the wake's phase
+#: left after the dephasing, exp(-i kappa X / (1 + M)); not below 5 G_STEP) and
+#: ``0.19 beta^2 / (kappa M)`` (the residual acoustic phase kappa M (|X| - R) / beta^2
+#: turns near |X| ~ n; not below G_STEP) (:func:`g_step`). Six-point interpolation on these nodes
+#: moves an entry by at most 6.3e-7 of (|F| + 0.01) from the table's own lookup, and by
+#: 2e-6 of |F| on the strips beyond n = 9 (measured on n = 1 .. 63, kappa <= 2, M <= 0.9,
+#: near X = 0 too; tests/test_matrix.py), a quarter of the table's error against the
+#: exact kernel.
 G_STEP = 0.01
 
 
 @numba.njit(cache=True, inline="always")
 def g_step(n, kappa, mach):
     """Node spacing of G on strip offset n at (kappa, M) (:data:`G_STEP`)."""
-    step = G_STEP if n <= 3 else 2.0 * G_STEP if n <= 9 else 5.0 * G_STEP
+    step = G_STEP if n <= 3 else 2.0 * G_STEP if n <= 9 else 0.5 * G_STEP * n
+    if kappa > 0:
+        step = min(step, max(5.0 * G_STEP, 0.2 * (1.0 + mach) / kappa))
     if kappa * mach > 0:
         step = min(step, max(G_STEP, 0.19 * (1.0 - mach * mach) / (kappa * mach)))
     return step

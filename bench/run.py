@@ -106,10 +106,10 @@ def _lookups(table, spec: TableSpec) -> dict:
 
 def _sweep(table) -> dict:
     """A flutter sweep: Q of 10 modes at 20 k on 1,600 boxes (the swept wing's half grid,
-    50 x 32, symmetric) in one call, its parts per k (the matrices as the sweep fills
-    them, several k together, per k; one matrix alone, into a buffer and as one
-    normalwash_matrix call; its LU factorization; the solves with the work sums), and a
-    p-k sweep over those forces at 50 velocities."""
+    50 x 32, symmetric: 32 strips per half is the shipped table's limit) in one call, its
+    parts per k (the matrix, i.e. the lookups; its LU factorization; the solves with the
+    work sums; the matrix as the sweep builds it, from an assembly made once, and as one
+    normalwash_matrix call), and a p-k sweep over those forces at 50 velocities."""
     from scipy.linalg import lu_factor, lu_solve
 
     from houbolt_tables import Modes, Planform, generalized_aero_forces, normalwash_matrix
@@ -129,20 +129,9 @@ def _sweep(table) -> dict:
     total, _ = _timed(generalized_aero_forces, modes, table, mach=0.5, k=ks, ref_chord=chord)
     k = float(ks[10])
     call_seconds, matrix = _timed(normalwash_matrix, grid, table, mach=0.5, k=k, ref_chord=chord)
-    # What the sweep pays per k: the geometry and checks are the assembly's, done once;
-    # its matrices are filled as many k at a time as fit in its memory.
-    from houbolt_tables.aeroelastic.aeroforces import _BATCH_BYTES
-
+    # What the sweep pays per k: the geometry and checks are the assembly's, done once.
     assembly = MatrixAssembly(grid, table, mach=0.5, k=ks, ref_chord=chord)
-    batch = min(len(ks), _BATCH_BYTES // (16 * grid.size**2))
-    buffers = np.empty((batch, grid.size, grid.size), dtype=complex)
-    sweep_matrices = sum(
-        _timed(assembly.fill_many, buffers[: len(ks[a : a + batch])], 0.5, ks[a : a + batch])[0]
-        for a in range(0, len(ks), batch)
-    )  # fmt: skip
-    del buffers
-    buffer = np.empty_like(matrix)
-    matrix_seconds = min(_timed(assembly.fill, buffer, 0.5, k)[0] for _ in range(2))
+    matrix_seconds = min(_timed(assembly.matrix, 0.5, k)[0] for _ in range(2))
     lu_seconds, lu = _timed(lu_factor, matrix)
     w = modes.downwash(k, chord)
     solve_seconds, _ = _timed(lu_solve, lu, w)
@@ -172,14 +161,11 @@ def _sweep(table) -> dict:
         "pk_sweep_seconds": total + pk_seconds,
         "pk_sweep_target_seconds": 10.0,
         "per_k_seconds": total / len(ks),
-        "sweep_batch": batch,
-        "sweep_matrices_per_k_seconds": sweep_matrices / len(ks),
         "per_k_matrix_seconds": matrix_seconds,
         "normalwash_matrix_call_seconds": call_seconds,
         "per_k_lu_seconds": lu_seconds,
         "per_k_solve_seconds": solve_seconds,
         "matrix_over_lu": matrix_seconds / lu_seconds,
-        "sweep_matrices_over_lu": sweep_matrices / len(ks) / lu_seconds,
     }
 
 

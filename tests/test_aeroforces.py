@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import warnings
-
 import numpy as np
 import pytest
 from scipy.special import hankel2
@@ -85,23 +83,6 @@ def test_lists_give_each_pair(table):
     assert generalized_aero_forces(modes, table, mach=0.7, k=ks, ref_chord=1.0).shape == (3, 3, 3)
     one = generalized_aero_forces(modes, table, mach=0.7, k=0.2, ref_chord=1.0)
     np.testing.assert_array_equal(one, q[1, 1])
-
-
-def test_frequencies_in_batches_give_the_same_forces(table, monkeypatch):
-    """A sweep fills as many matrices at once as fit in its memory (they share the fill's
-    stencils): one at a time, the forces are the same, bit for bit, through the steady
-    closed form, the exact kernel's band, the table and beyond it (kappa 2.5)."""
-    from houbolt_tables.aeroelastic import aeroforces
-
-    grid = Planform.trapezoid(1.0, 0.4, 1.0, sweep_le_deg=30.0).grid(24, 16, symmetric=True)
-    modes = rigid_modes(grid, 0.3, ("heave", "pitch"))
-    ks = np.array([2.0, 5.0, 0.0, 0.02, 9.0, 20.0, 4.0])  # kappa = k / 8
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # Section VII's advice at high k
-        together = generalized_aero_forces(modes, table, mach=0.5, k=ks, ref_chord=1.0)
-        monkeypatch.setattr(aeroforces, "_BATCH_BYTES", 1)
-        alone = generalized_aero_forces(modes, table, mach=0.5, k=ks, ref_chord=1.0)
-    np.testing.assert_array_equal(together, alone)
 
 
 def test_half_grid_work_is_half_the_full_span(table):

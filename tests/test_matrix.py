@@ -111,29 +111,6 @@ def test_sequences_of_mach_and_k(table):
             )
 
 
-@pytest.mark.parametrize("mach", [0.5, 0.9])
-def test_frequencies_filled_together_equal_each_alone(table, mach):
-    """The frequencies of a list share each entry's stencil on G (filled together) on a
-    grid whose offsets do not repeat; the nodes of G are the finest any of them needs
-    (at M 0.5 all need the same: the same matrices bit for bit; at M 0.9 the highest
-    kappa needs finer ones, which move the others' entries by interpolation error only).
-    In any order, with the steady closed form, the exact kernel's band (kappa 0.003) and
-    kappa beyond the table (2.5) between them."""
-    grid = SWEPT.grid(24, 16, symmetric=True)
-    kappas = np.array([0.3, 1.2, 0.5, 0.0, 0.003, 0.31, 2.5])
-    ks = kappas / (2 * grid.strip_width)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", UserWarning)  # Section VII's advice at high k
-        together = normalwash_matrix(grid, table, mach=mach, k=ks, ref_chord=1.0)[0]
-        alone = [normalwash_matrix(grid, table, mach=mach, k=k, ref_chord=1.0) for k in ks]
-    for q, matrix in enumerate(alone):
-        if mach == 0.5:
-            np.testing.assert_array_equal(together[q], matrix)
-        else:
-            err = np.abs(together[q] - matrix).max() / np.abs(matrix).max()
-            assert err < 1e-6, (kappas[q], err)
-
-
 def test_grid_outside_the_table_says_what_to_change(table):
     # Boxes 1/60 long on strips 1 wide: downwash and load points 0.0083 strip widths apart,
     # below the table's 0.05. Narrower strips (X = dx / lambda grows) are the remedy.

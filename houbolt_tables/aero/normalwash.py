@@ -281,7 +281,8 @@ def normalwash_matrix(
     )
     out = np.empty((len(assembly.machs), len(assembly.ks), grid.size, grid.size), complex)
     for a, m in enumerate(assembly.machs):
-        assembly.fill_many(out[a], m, assembly.ks)
+        for b, kb in enumerate(assembly.ks):
+            assembly.fill(out[a, b], m, kb)
     return out[0, 0] if scalar else out
 
 
@@ -376,44 +377,34 @@ class MatrixAssembly:
 
     def fill(self, out: NDArray[np.complex128], mach: float, k: float) -> None:
         """The matrix at one (M, k) of the lists, into ``out`` (N, N), every entry set."""
-        self.fill_many(out[None], mach, np.array([k]))
-
-    def fill_many(self, out: NDArray[np.complex128], mach: float, ks: NDArray) -> None:
-        """The matrices at one M and several k of the lists, into ``out[q]`` (len(ks), N, N),
-        every entry set. On a grid whose offsets do not repeat (swept, tapered), the
-        frequencies share each entry's stencil: together they cost less than one by one."""
         from houbolt_tables.lookup import compiled
 
         grid, table = self._grid, self._table
         if self._nonplanar is not None:
-            for q, k in enumerate(ks):
-                self._nonplanar.fill(out[q], mach, k)
+            self._nonplanar.fill(out, mach, k)
             return
         if grid.two_dimensional:
-            omega_over_u = 2.0 * np.asarray(ks, dtype=float) / self._ref_chord
-            out[...] = _airfoil_matrices(grid, table, np.array([mach]), omega_over_u)[0]
+            omega_over_u = np.array([2.0 * k / self._ref_chord])
+            out[...] = _airfoil_matrices(grid, table, np.array([mach]), omega_over_u)[0, 0]
             return
-        kappas = 2.0 * np.asarray(ks, dtype=float) * grid.strip_width / self._ref_chord
+        kappa = 2.0 * k * grid.strip_width / self._ref_chord
         if self._lattice is not None:
-            for q, kappa in enumerate(kappas):
-                terms = zip(self._signs, self._plans, strict=True)
-                for term, (sign, (xs, ns, which, place)) in enumerate(terms):
-                    # Steady: the closed form (eqs 45, 68) is exact and needs no table.
-                    f = table.kbar(xs, ns, kappa, mach) if kappa > 0 else steady_kbar(xs, ns, mach)
-                    coeff = sign * self._weight + 0j
-                    compiled.lattice_fill(f.astype(complex), which, place, coeff, term > 0,
-                                          out[q])  # fmt: skip
+            terms = zip(self._signs, self._plans, strict=True)
+            for term, (sign, (xs, ns, which, place)) in enumerate(terms):
+                # Steady: the closed form (eqs 45, 68) is exact and needs no table.
+                f = table.kbar(xs, ns, kappa, mach) if kappa > 0 else steady_kbar(xs, ns, mach)
+                coeff = sign * self._weight + 0j
+                compiled.lattice_fill(f.astype(complex), which, place, coeff, term > 0, out)
             return
         # The image term in the same pass: it shares each entry's X and block.
-        table.fill_matrices(
+        table.fill_matrix(
             out, self._boxes, rows=self._rows,
             image_sign=self._signs[-1] if grid.symmetric else 0.0,
-            strip_width=grid.strip_width, coeff=self._weight, kappas=kappas,
+            strip_width=grid.strip_width, coeff=self._weight, kappa=float(kappa),
             mach=float(mach), n_max=self._extremes[0],
         )  # fmt: skip
         if self._mirror is not None:
-            for matrix in out:
-                compiled.mirror_rows(np.arange(grid.size // 2), self._mirror, matrix)
+            compiled.mirror_rows(np.arange(grid.size // 2), self._mirror, out)
 
 
 def _combined(extremes: list[tuple[int, float, float, float]]) -> tuple[int, float, float, float]:

@@ -31,9 +31,6 @@ from houbolt_tables.surfaces.symmetry import Symmetry
 
 __all__ = ["generalized_aero_forces", "modelled_work"]
 
-#: Memory for the matrices filled together (the frequencies of a sweep share the fill).
-_BATCH_BYTES = 1 << 28
-
 
 def modelled_work(modes: Modes, dcp: NDArray) -> NDArray[np.complex128]:
     """``sum_boxes Z_i dCp_j area`` over the grid's own boxes, shape (m, columns of dcp)."""
@@ -78,8 +75,7 @@ def generalized_aero_forces(
     Notes
     -----
     Each (M, k) costs one set of table lookups (one matrix) and one LU factorization,
-    whose m right-hand sides share it. The matrices of several k are filled together
-    (they share each entry's stencil), as many as fit in 256 MiB (at least one).
+    whose m right-hand sides share it; only one matrix is held at a time.
     """
     from scipy.linalg import lu_factor, lu_solve
 
@@ -91,26 +87,21 @@ def generalized_aero_forces(
     antisymmetric = modes.symmetry is Symmetry.ANTISYMMETRIC
     motion = np.hstack([modes.load_z, modes.downwash_z, modes.downwash_slope])
     check_unloaded(modes.grid, modes.symmetry, motion)
-    # The grid's geometry and the whole domain once.
+    # The grid's geometry and the whole domain once; then one matrix at a time.
     assembly = MatrixAssembly(
         modes.grid, table, mach=machs, k=ks, ref_chord=ref_chord, antisymmetric=antisymmetric
     )
     out = np.empty((len(machs), len(ks), modes.count, modes.count), dtype=complex)
-    # Matrix buffers for all (M, k), factorized in place (fresh ones would cost their page
-    # faults each time): several frequencies at once where they fit in _BATCH_BYTES, as
-    # they share the fill's stencils. LAPACK works on Fortran order, which a C-ordered
-    # matrix is as its transpose: factorize A^T and solve with its transpose (trans=1).
-    size = modes.grid.size
-    batch = int(np.clip(_BATCH_BYTES // (16 * size * size), 1, len(ks)))
-    matrices = np.empty((batch, size, size), dtype=complex)
+    # One matrix buffer for all (M, k), factorized in place: a fresh one would cost its
+    # page faults each time. LAPACK works on Fortran order, which the C-ordered matrix is
+    # as its transpose: factorize A^T and solve with its transpose (trans=1).
+    matrix = np.empty((modes.grid.size, modes.grid.size), dtype=complex)
     for a, m in enumerate(machs):
-        for first in range(0, len(ks), batch):
-            chunk = ks[first : first + batch]
-            assembly.fill_many(matrices[: len(chunk)], m, chunk)
-            for q, kb in enumerate(chunk):
-                lu = lu_factor(matrices[q].T, overwrite_a=True, check_finite=False)
-                dcp = lu_solve(lu, modes.downwash(kb, ref_chord), trans=1, check_finite=False)
-                out[a, first + q] = modelled_work(modes, dcp)
+        for b, kb in enumerate(ks):
+            assembly.fill(matrix, m, kb)
+            lu = lu_factor(matrix.T, overwrite_a=True, check_finite=False)
+            dcp = lu_solve(lu, modes.downwash(kb, ref_chord), trans=1, check_finite=False)
+            out[a, b] = modelled_work(modes, dcp)
     if np.ndim(mach) == 0:
         out = out[0]
         if np.ndim(k) == 0:

@@ -430,11 +430,11 @@ def scan(x, n, kappa, mach, bounds, exact):
 #: n <= 9 and beyond is n G_STEP / 2, but at most 0.2 (1 + M) / kappa (the wake's phase
 #: left after the dephasing, exp(-i kappa X / (1 + M)); not below 5 G_STEP) and
 #: ``0.19 beta^2 / (kappa M)`` (the residual acoustic phase kappa M (|X| - R) / beta^2
-#: turns near |X| ~ n; not below G_STEP) (:func:`g_step`). Six-point interpolation on these nodes
-#: moves an entry by at most 6.3e-7 of (|F| + 0.01) from the table's own lookup, and by
-#: 2e-6 of |F| on the strips beyond n = 9 (measured on n = 1 .. 63, kappa <= 2, M <= 0.9,
-#: near X = 0 too; tests/test_matrix.py), a quarter of the table's error against the
-#: exact kernel.
+#: turns near |X| ~ n; not below G_STEP) (:func:`g_step`). Six-point interpolation on
+#: these nodes moves an entry by at most 6.3e-7 of (|F| + 0.01) from the table's own
+#: lookup, and by 2e-6 of |F| on the strips beyond n = 9 (measured on n = 1 .. 63, kappa
+#: <= 2, M <= 0.9, near X = 0 too; tests/test_matrix.py), a quarter of the table's error
+#: against the exact kernel.
 G_STEP = 0.01
 
 
@@ -450,20 +450,13 @@ def g_step(n, kappa, mach):
 
 
 @numba.njit(cache=True)
-def g_layout(x_hi, n_max, kappas, mach):
-    """Nodes of G for n = 1 .. ``n_max`` to reach ``x_hi``, one layout for all the
-    ``kappas`` (each n takes the finest of their :func:`g_step`): per n its ``count`` of
-    nodes a side (X = 0 included), its ``step`` and the ``start`` of its 2 count - 1 nodes
-    X = (k - count + 1) step in one flat array of ``start[-1]`` (n = 0: none)."""
+def g_counts(x_hi, n_max, kappa, mach):
+    """Nodes of G on each side of X = 0 (0 included) for each n = 0 .. ``n_max``, to reach
+    ``x_hi``."""
     counts = np.zeros(n_max + 1, np.int64)
-    steps = np.ones(n_max + 1)
-    starts = np.zeros(n_max + 2, np.int64)
     for n in range(1, n_max + 1):
-        for kappa in kappas:
-            steps[n] = min(steps[n], g_step(n, kappa, mach))
-        counts[n] = math.ceil(x_hi / steps[n]) + 1
-        starts[n + 1] = starts[n] + 2 * counts[n] - 1
-    return counts, steps, starts
+        counts[n] = math.ceil(x_hi / g_step(n, kappa, mach)) + 1
+    return counts
 
 
 @numba.njit(cache=True, inline="always")
@@ -551,34 +544,32 @@ def lattice_fill(f, which, place, coeff, add, out):
 
 
 @numba.njit(cache=True, parallel=True)
-def dephased(counts, steps, starts, kappa, mach, plane, bridge, wake_n, axes, orders, params,
-             g_re, g_im, layer):  # fmt: skip
-    """G = F exp(-i a X) (module comment) at one kappa on the nodes of :func:`g_layout`,
-    into column ``layer`` of ``g_re`` and ``g_im`` (its real and imaginary parts, shape
-    (starts[-1], layers): a node's values for all layers side by side)."""
+def dephased(counts, kappa, mach, plane, bridge, wake_n, axes, orders, params):
+    """G = F exp(-i a X) (module comment) for n = 1 .. len(counts) - 1 (row 0 unused) on
+    the nodes X = (k - counts[n] + 1) g_step(n), k < 2 counts[n] - 1: ``counts[n]`` nodes
+    on each side of X = 0, which both share (shape (len(counts), 2 max(counts) - 1))."""
     beta2 = 1.0 - mach * mach
     slopes = (kappa * mach / (1.0 - mach), -kappa * mach / (1.0 + mach))
+    out = np.zeros((len(counts), 2 * counts.max() - 1), np.complex128)
     for n in numba.prange(1, len(counts)):
         w = np.empty(_MAX_ORDER)
-        for k in range(2 * counts[n] - 1):
-            x = (k - counts[n] + 1) * steps[n]
+        step, count = g_step(n, kappa, mach), counts[n]
+        for k in range(2 * count - 1):
+            x = (k - count + 1) * step
             f = _plane_value(x, n, kappa, mach, beta2, plane, bridge, wake_n, axes, orders,
                              params, w)  # fmt: skip
             a = slopes[1] if x > 0 else slopes[0]
-            g = f * complex(math.cos(a * x), -math.sin(a * x))
-            g_re[starts[n] + k, layer], g_im[starts[n] + k, layer] = g.real, g.imag
+            out[n, k] = f * complex(math.cos(a * x), -math.sin(a * x))
+    return out
 
 
 @numba.njit(cache=True, parallel=True)
-def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, steady, kappas,
-         mach, planes, bridges, wakes, axes, orders, params, g_re, g_im, counts, steps, starts,
-         row_phase, column_phase, cover, out):  # fmt: skip
-    """``out[q, i, j] = coeff[j] (F(X_ij, n_ij) + image_sign F(X_ij, n'_ij))`` at
-    (kappas[q], M), for each q, for receiving boxes i in ``rows``: n = |s_i - s_j|, and
-    n' = s_i + s_j + 1 the offset of box j's mirror image (a half grid's image term, which
-    shares X and the block). The frequencies of a sweep share each entry's X, stencil
-    and block: filled together, an entry's stencil serves them all, and their sums run
-    side by side (vectorized).
+def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, steady, kappa,
+         mach, plane, bridge, wake_n, axes, orders, params, g, counts, row_phase,
+         column_phase, cover, out):  # fmt: skip
+    """``out[i, j] = coeff[j] (F(X_ij, n_ij) + image_sign F(X_ij, n'_ij))`` at (kappa, M) for
+    receiving boxes i in ``rows``: n = |s_i - s_j|, and n' = s_i + s_j + 1 the offset of
+    box j's mirror image (a half grid's image term, which shares X and the block).
 
     Parameters
     ----------
@@ -587,8 +578,7 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
     row_runs, column_runs : 1-D int64
         Bounds of runs of ``rows`` and of columns on one strip each: the matrix is filled
         by blocks of one receiving and one loaded strip, whose entries share one n and
-        so one row of ``planes`` or G's nodes, which stay in cache while the block is
-        filled.
+        so one row of ``plane`` or ``g``, which stays in cache while the block is filled.
     xd, sd : 1-D float64, int64
         Downwash x and strip of every box; ``xl``, ``sl`` load x and strip.
     lam : float
@@ -599,131 +589,99 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
         Factor of each loaded box's column.
     steady : bool
         F is the steady closed form (kappa = 0; the table arguments are not read).
-    kappas, mach : 1-D float64, float
-        The strip reduced frequencies (Q of them) and the Mach number.
-    planes : complex128 (Q, side, n, u)
-        ``T`` interpolated to each (kappa, M); ``bridges`` (Q, n_bridge, x_bridge)
-        likewise.
-    wakes : float64 (Q, n)
+    kappa, mach : float
+        The strip reduced frequency and Mach number.
+    plane : complex128 (side, n, u)
+        ``T`` interpolated to (kappa, M); ``bridge`` (n_bridge, x_bridge) likewise.
+    wake_n : 1-D float64
         C_n(kappa) of each n.
     axes, orders, params
         As for :func:`lookup` (axes rows 0 and 4: u and x_bridge; orders 0 and 3).
-    g_re, g_im : float64 (nodes, Q)
-        :func:`dephased` on the nodes of :func:`g_layout` (``counts``, ``steps``,
-        ``starts``), used for n != 0; shape (0, 0): not used.
-    row_phase, column_phase : complex128 (2, N, Q)
+    g : complex128 (n, 2 max(counts) - 1)
+        :func:`dephased` of ``counts`` (:func:`g_counts`), used for n != 0; shape (0, 0):
+        not used.
+    row_phase, column_phase : complex128 (2, N)
         ``exp(i a xd / lam)`` and ``exp(-i a xl / lam)`` with a = a_- (row 0) and a_+
-        (row 1) (module comment); read only with G.
+        (row 1) (module comment); read only with ``g``.
     cover : float64 (2,)
         The largest n and |X| the table covers: a term beyond them is left 0, for the
         exact kernel to add (:func:`houbolt_tables.kernels.nonplanar.add_block`).
-    out : complex128 (Q, N, N)
-        The matrices: their rows ``rows`` are set.
+    out : complex128 (N, N)
+        The matrix: its rows ``rows`` are set.
 
     Every pair within ``cover`` must lie within the table's domain (checked by the caller from
-    :func:`offset_extremes`), and within the nodes of G if given.
+    :func:`offset_extremes`), and within the nodes of ``g`` if given.
     """
     beta2 = 1.0 - mach * mach
     blocks = len(column_runs) - 1
-    by_g = g_re.shape[1] > 0
-    # A column's factor and phase together, for the blocks filled from G.
-    column_factor = np.empty_like(column_phase)
-    for side, j, q in np.ndindex(column_phase.shape):
-        column_factor[side, j, q] = coeff[j] * column_phase[side, j, q]
     for task in numba.prange((len(row_runs) - 1) * blocks):
         a, b = task // blocks, task % blocks
         w = np.empty(_MAX_ORDER)
-        values = np.empty(len(kappas), np.complex128)
         n1 = abs(sd[rows[row_runs[a]]] - sl[column_runs[b]])
         n2 = sd[rows[row_runs[a]]] + sl[column_runs[b]] + 1
-        if by_g and 0 < n1 <= cover[0] and (image_sign == 0.0 or n2 <= cover[0]):
-            _block_by_g(
-                row_runs[a], row_runs[a + 1], column_runs[b], column_runs[b + 1], n1, n2,
-                rows, xd, xl, lam, image_sign, g_re, g_im, counts, steps, starts, row_phase,
-                column_factor, cover, values, out,
-            )  # fmt: skip
+        if g.shape[1] > 0 and n1 > 0 and _block_by_g(
+            row_runs[a], row_runs[a + 1], column_runs[b], column_runs[b + 1], n1, n2, rows, xd,
+            xl, lam, image_sign, coeff, kappa, mach, g, counts, row_phase, column_phase,
+            cover, out,
+        ):  # fmt: skip
             continue
         for r, j in np.ndindex(row_runs[a + 1] - row_runs[a], column_runs[b + 1] - column_runs[b]):
             i = rows[row_runs[a] + r]
             j = column_runs[b] + j
             x = (xd[i] - xl[j]) / lam
-            for q in range(len(kappas)):
-                value = _entry(x, abs(sd[i] - sl[j]), i, j, q, steady, kappas[q], mach, beta2,
-                               planes[q], bridges[q], wakes[q], axes, orders, params, g_re,
-                               g_im, counts, steps, starts, row_phase, column_phase, cover,
-                               w)  # fmt: skip
-                if image_sign != 0.0:
-                    value += image_sign * _entry(
-                        x, sd[i] + sl[j] + 1, i, j, q, steady, kappas[q], mach, beta2,
-                        planes[q], bridges[q], wakes[q], axes, orders, params, g_re, g_im,
-                        counts, steps, starts, row_phase, column_phase, cover, w,
-                    )  # fmt: skip
-                out[q, i, j] = coeff[j] * value
+            value = _entry(x, abs(sd[i] - sl[j]), i, j, steady, kappa, mach, beta2, plane,
+                           bridge, wake_n, axes, orders, params, g, counts, row_phase,
+                           column_phase, cover, w)  # fmt: skip
+            if image_sign != 0.0:
+                value += image_sign * _entry(
+                    x, sd[i] + sl[j] + 1, i, j, steady, kappa, mach, beta2, plane, bridge,
+                    wake_n, axes, orders, params, g, counts, row_phase, column_phase, cover, w,
+                )  # fmt: skip
+            out[i, j] = coeff[j] * value
 
 
 @numba.njit(cache=True, inline="always")
-def _sum6_layer(g, k, q, w0, w1, w2, w3, w4, w5):
-    """``g[k:k + 6, q]`` weighted by the six weights."""
-    return (
-        g[k, q] * w0 + g[k + 1, q] * w1 + g[k + 2, q] * w2
-        + g[k + 3, q] * w3 + g[k + 4, q] * w4 + g[k + 5, q] * w5
-    )  # fmt: skip
-
-
-@numba.njit(cache=True, inline="always")
-def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, g_re, g_im, counts,
-                steps, starts, row_phase, column_factor, cover, values, out):  # fmt: skip
+def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, coeff, kappa, mach, g,
+                counts, row_phase, column_phase, cover, out):  # fmt: skip
     """One block of :func:`fill` off the load strip (offsets ``n1`` and, for the image,
-    ``n2``), both terms covered, from G: one stencil per term (one for both where their
-    nodes coincide), its sums for every frequency side by side (``column_factor``: the
-    column's coefficient times its phase; ``values``: scratch)."""
+    ``n2``) from G, when both terms are covered and share G's node step (the common case:
+    one stencil serves both, and one phase factor); False (nothing done) otherwise."""
     image = image_sign != 0.0
-    shared = not image or (steps[n2] == steps[n1] and counts[n2] == counts[n1])
+    step = g_step(n1, kappa, mach)
+    if n1 > cover[0] or (image and (n2 > cover[0] or g_step(n2, kappa, mach) != step)):
+        return False
+    count = counts[n1]
     for r in range(r1 - r0):
         i = rows[r0 + r]
         for j in range(c0, c1):
             x = (xd[i] - xl[j]) / lam
             if abs(x) > cover[1]:
-                for q in range(len(values)):
-                    out[q, i, j] = 0.0
+                out[i, j] = 0.0
                 continue
             side = 1 if x > 0 else 0
-            k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, counts[n1], steps[n1])
-            k += starts[n1]
-            k2, v0, v1, v2, v3, v4, v5 = k - starts[n1], w0, w1, w2, w3, w4, w5
-            if not shared:
-                k2, v0, v1, v2, v3, v4, v5 = _side_stencil(x, counts[n2], steps[n2])
-            k2 += starts[n2]
-            for q in range(len(values)):
-                re = _sum6_layer(g_re, k, q, w0, w1, w2, w3, w4, w5)
-                im = _sum6_layer(g_im, k, q, w0, w1, w2, w3, w4, w5)
-                if image:
-                    re += image_sign * _sum6_layer(g_re, k2, q, v0, v1, v2, v3, v4, v5)
-                    im += image_sign * _sum6_layer(g_im, k2, q, v0, v1, v2, v3, v4, v5)
-                t = complex(re, im)
-                values[q] = t * row_phase[side, i, q] * column_factor[side, j, q]
-            for q in range(len(values)):
-                out[q, i, j] = values[q]
+            k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, count, step)
+            t = _sum6(g[n1], k, w0, w1, w2, w3, w4, w5)
+            if image:
+                t += image_sign * _sum6(g[n2], k, w0, w1, w2, w3, w4, w5)
+            out[i, j] = coeff[j] * (t * row_phase[side, i] * column_phase[side, j])
+    return True
 
 
 @numba.njit(cache=True, inline="always")
-def _entry(x, n, i, j, q, steady, kappa, mach, beta2, plane, bridge, wake_n, axes, orders,
-           params, g_re, g_im, counts, steps, starts, row_phase, column_phase, cover,
-           w):  # fmt: skip
-    """F(x, n) of :func:`fill`'s entry (i, j) at frequency q: the steady closed form, G's
-    stencil or the plane's, and 0 beyond ``cover``."""
+def _entry(x, n, i, j, steady, kappa, mach, beta2, plane, bridge, wake_n, axes, orders,
+           params, g, counts, row_phase, column_phase, cover, w):  # fmt: skip
+    """F(x, n) of :func:`fill`'s entry (i, j): the steady closed form, G's stencil or the
+    plane's, and 0 beyond ``cover``."""
     if n > cover[0] or abs(x) > cover[1]:
         return 0j
     if steady:
         return complex(_strip_average(x, n, beta2))
-    if g_re.shape[1] > 0 and n > 0:
+    if g.shape[1] > 0 and n > 0:
         # Each side's own nodes: a stencil never reaches across X = 0.
         side = 1 if x > 0 else 0
-        k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, counts[n], steps[n])
-        k += starts[n]
-        t = complex(_sum6_layer(g_re, k, q, w0, w1, w2, w3, w4, w5),
-                    _sum6_layer(g_im, k, q, w0, w1, w2, w3, w4, w5))  # fmt: skip
-        return t * row_phase[side, i, q] * column_phase[side, j, q]
+        k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, counts[n], g_step(n, kappa, mach))
+        t = _sum6(g[n], k, w0, w1, w2, w3, w4, w5)
+        return t * row_phase[side, i] * column_phase[side, j]
     return _plane_value(x, n, kappa, mach, beta2, plane, bridge, wake_n, axes, orders, params, w)
 
 
@@ -771,71 +729,58 @@ def d_step(n, kappa, mach):
 
 
 @numba.njit(cache=True)
-def d_layout(x_hi, n_lo, n_hi, kappas, mach):
+def d_layout(x_hi, n_lo, n_hi, kappa, mach):
     """Nodes of D for n = ``n_lo`` .. ``n_hi`` (>= 1; none for the others) to reach
-    ``x_hi``, one layout for all the ``kappas`` (each n takes the finest of their
-    :func:`d_step`): per n its ``count`` of nodes a side (X = 0 included), its ``step``
-    and the ``start`` of its 2 count - 1 nodes X = (k - count + 1) step in one flat array
-    of ``start[-1]``."""
+    ``x_hi``: per n its ``count`` of nodes a side (X = 0 included), its ``step`` and the
+    ``start`` of its 2 count - 1 nodes X = (k - count + 1) step in one flat array of
+    ``start[-1]``."""
     counts = np.zeros(n_hi + 1, np.int64)
     steps = np.ones(n_hi + 1)
     starts = np.zeros(n_hi + 2, np.int64)
     for n in range(1, n_hi + 1):
         if n >= n_lo:
-            steps[n] = np.inf
-            for kappa in kappas:
-                steps[n] = min(steps[n], d_step(n, kappa, mach))
+            steps[n] = d_step(n, kappa, mach)
             counts[n] = math.ceil(x_hi / steps[n]) + 4  # centred stencils up to x_hi
         starts[n + 1] = starts[n] + max(2 * counts[n] - 1, 0)
     return counts, steps, starts
 
 
 @numba.njit(cache=True, inline="always")
-def _add_beyond(x, n, sign, i, j, beta2, d_re, d_im, counts, steps, starts, row_phase,
-                column_phase, values):  # fmt: skip
-    """Add ``sign`` F(x, n) of :func:`fill_beyond`'s entry (i, j), n >= 1, at every
-    frequency into ``values``: one stencil and one steady part serve them all."""
+def _beyond_entry(x, n, i, j, beta2, d, counts, steps, starts, row_phase, column_phase):
+    """F(x, n) of :func:`fill_beyond`'s entry (i, j), n >= 1."""
     side = 1 if x > 0 else 0
     k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, counts[n], steps[n])
-    k += starts[n]
-    steady = _strip_average(x, n, beta2)
-    for q in range(len(values)):
-        t = complex(_sum6_layer(d_re, k, q, w0, w1, w2, w3, w4, w5),
-                    _sum6_layer(d_im, k, q, w0, w1, w2, w3, w4, w5))  # fmt: skip
-        values[q] += sign * (t * row_phase[side, i, q] * column_phase[side, j, q] + steady)
+    t = _sum6(d, starts[n] + k, w0, w1, w2, w3, w4, w5)
+    return t * row_phase[side, i] * column_phase[side, j] + _strip_average(x, n, beta2)
 
 
 @numba.njit(cache=True, parallel=True)
 def fill_beyond(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, mach,
-                d_re, d_im, counts, steps, starts, row_phase, column_phase, cover,
-                out):  # fmt: skip
-    """Add to ``out[q, i, j]`` (i in ``rows``) ``coeff[j]`` times the terms of :func:`fill`'s
+                d, counts, steps, starts, row_phase, column_phase, cover, out):  # fmt: skip
+    """Add to ``out[i, j]`` (i in ``rows``) ``coeff[j]`` times the terms of :func:`fill`'s
     entry beyond ``cover`` (n > cover[0] or |X| > cover[1]) off the load strip (n >= 1),
-    from D of each frequency q (:func:`d_layout`'s flat nodes; ``d_re``, ``d_im``: its real
-    and imaginary parts, (nodes, Q));
-    arguments as :func:`fill`. Terms on the load strip (n = 0) beyond ``cover`` are the
-    caller's."""
+    from D (:func:`d_layout`'s flat nodes ``d``); arguments as :func:`fill`. Terms on the
+    load strip (n = 0) beyond ``cover`` are the caller's."""
     beta2 = 1.0 - mach * mach
     blocks = len(column_runs) - 1
     for task in numba.prange((len(row_runs) - 1) * blocks):
         a, b = task // blocks, task % blocks
-        values = np.empty(out.shape[0], np.complex128)
-        for r in range(row_runs[a], row_runs[a + 1]):
-            i = rows[r]
-            for j in range(column_runs[b], column_runs[b + 1]):
-                x = (xd[i] - xl[j]) / lam
-                for q in range(len(values)):
-                    values[q] = 0.0
-                n = abs(sd[i] - sl[j])
-                if n > 0 and (n > cover[0] or abs(x) > cover[1]):
-                    _add_beyond(x, n, 1.0, i, j, beta2, d_re, d_im, counts, steps, starts,
-                                row_phase, column_phase, values)  # fmt: skip
+        for r, j in np.ndindex(row_runs[a + 1] - row_runs[a], column_runs[b + 1] - column_runs[b]):
+            i = rows[row_runs[a] + r]
+            j = column_runs[b] + j
+            x = (xd[i] - xl[j]) / lam
+            value = 0j
+            n = abs(sd[i] - sl[j])
+            if n > 0 and (n > cover[0] or abs(x) > cover[1]):
+                value = _beyond_entry(x, n, i, j, beta2, d, counts, steps, starts, row_phase,
+                                      column_phase)  # fmt: skip
+            if image_sign != 0.0:
                 n = sd[i] + sl[j] + 1
-                if image_sign != 0.0 and (n > cover[0] or abs(x) > cover[1]):
-                    _add_beyond(x, n, image_sign, i, j, beta2, d_re, d_im, counts, steps,
-                                starts, row_phase, column_phase, values)  # fmt: skip
-                for q in range(len(values)):
-                    out[q, i, j] += coeff[j] * values[q]
+                if n > cover[0] or abs(x) > cover[1]:
+                    value += image_sign * _beyond_entry(
+                        x, n, i, j, beta2, d, counts, steps, starts, row_phase, column_phase
+                    )  # fmt: skip
+            out[i, j] += coeff[j] * value
 
 
 #: On the load strip (n = 0) the increment D is smooth in u = log |X| (the kernel's load
@@ -845,13 +790,13 @@ D_LOG_STEP = 0.03
 
 
 @numba.njit(cache=True, parallel=True)
-def fill_load_strip(rows, row_runs, column_runs, xd, sd, xl, sl, lam, coeff, mach, d0_re,
-                    d0_im, u_lo, row_phase, column_phase, cover, out):  # fmt: skip
-    """Add to ``out[q, i, j]`` the load-strip terms (n = 0) beyond ``cover`` from D of each
-    frequency q on nodes u = u_lo + k D_LOG_STEP of log |X| (``d0_re``, ``d0_im`` (2,
-    count, Q): upstream, downstream); the other arguments as :func:`fill_beyond`."""
+def fill_load_strip(rows, row_runs, column_runs, xd, sd, xl, sl, lam, coeff, mach, d0, u_lo,
+                    row_phase, column_phase, cover, out):  # fmt: skip
+    """Add to ``out[i, j]`` the load-strip terms (n = 0) beyond ``cover`` from D on nodes
+    u = u_lo + k D_LOG_STEP of log |X| (``d0`` (2, count): upstream, downstream); the
+    other arguments as :func:`fill_beyond`."""
     beta2 = 1.0 - mach * mach
-    count = d0_re.shape[1]
+    count = d0.shape[1]
     blocks = len(column_runs) - 1
     for task in numba.prange((len(row_runs) - 1) * blocks):
         a, b = task // blocks, task % blocks
@@ -867,9 +812,6 @@ def fill_load_strip(rows, row_runs, column_runs, xd, sd, xl, sl, lam, coeff, mac
             first, w0, w1, w2, w3, w4, w5 = _stencil6(
                 (math.log(abs(x)) - u_lo) / D_LOG_STEP, count
             )  # fmt: skip
-            steady = _strip_average(x, 0, beta2)
-            for q in range(out.shape[0]):
-                t = complex(_sum6_layer(d0_re[side], first, q, w0, w1, w2, w3, w4, w5),
-                            _sum6_layer(d0_im[side], first, q, w0, w1, w2, w3, w4, w5))  # fmt: skip
-                value = t * row_phase[side, i, q] * column_phase[side, j, q] + steady
-                out[q, i, j] += coeff[j] * value
+            t = _sum6(d0[side], first, w0, w1, w2, w3, w4, w5)
+            value = t * row_phase[side, i] * column_phase[side, j] + _strip_average(x, 0, beta2)
+            out[i, j] += coeff[j] * value

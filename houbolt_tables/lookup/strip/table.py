@@ -305,35 +305,15 @@ class KernelTable(Table):
         mach: float,
         n_max: int,
     ) -> None:
-        """:meth:`fill_matrices` at one kappa, into ``out`` (N, N)."""
-        self.fill_matrices(
-            out[None], boxes, rows=rows, image_sign=image_sign, strip_width=strip_width,
-            coeff=coeff, kappas=np.array([kappa], dtype=float), mach=mach, n_max=n_max,
-        )  # fmt: skip
-
-    def fill_matrices(
-        self,
-        out: NDArray[np.complex128],
-        boxes: tuple[NDArray, NDArray, NDArray, NDArray],
-        *,
-        rows: NDArray,
-        image_sign: float,
-        strip_width: float,
-        coeff: NDArray,
-        kappas: NDArray,
-        mach: float,
-        n_max: int,
-    ) -> None:
-        """Set ``out[q, i, j] = coeff[j] (F(X_ij, n_ij) + image_sign F(X_ij, n'_ij))`` at
-        (kappas[q], M) for every receiving box i in ``rows`` and every loaded box j,
-        computing each entry where it is stored (the assembly of matrices whose offsets do
-        not repeat, as on swept or tapered grids). The frequencies the table covers are
-        filled together: each entry's stencil serves them all.
+        """Set ``out[i, j] = coeff[j] (F(X_ij, n_ij) + image_sign F(X_ij, n'_ij))`` at
+        (kappa, M) for every receiving box i in ``rows`` and every loaded box j, computing
+        each entry where it is stored (the assembly of a matrix whose offsets do not repeat,
+        as on swept or tapered grids).
 
         Parameters
         ----------
-        out : complex128 (Q, N, N), C-contiguous
-            The matrices (their rows ``rows`` are set).
+        out : complex128 (N, N), C-contiguous
+            The matrix (its rows ``rows`` are set).
         boxes : (xd, sd, xl, sl)
             Downwash x and strip, load x and strip of the N boxes (X = (xd_i - xl_j) /
             ``strip_width``, n = |sd_i - sl_j|, n' = sd_i + sl_j + 1: box j's mirror image).
@@ -344,102 +324,79 @@ class KernelTable(Table):
             motion).
         coeff : (N,) complex
             Factor of each loaded box's column.
-        kappas : (Q,) float
-            The strip reduced frequencies; kappa = 0 uses the steady closed form (eqs 45,
-            68).
-        mach : float
-            The Mach number.
+        kappa, mach : float
+            One (kappa, M); kappa = 0 uses the steady closed form (eqs 45, 68).
         n_max : int
             The largest n (or n') of the pairs.
 
         Every pair must lie in :attr:`domain` (the caller checks, as
-        :func:`houbolt_tables.normalwash_matrix` does); the table is interpolated to each
+        :func:`houbolt_tables.normalwash_matrix` does); the table is interpolated to
         (kappa, M) once and each entry costs a stencil along X and its decoding.
         """
         xd, sd, xl, sl = (np.ascontiguousarray(a) for a in boxes)
-        boxes = (xd, sd.astype(np.int64), xl, sl.astype(np.int64))
+        sd, sl = sd.astype(np.int64), sl.astype(np.int64)
         rows = np.ascontiguousarray(rows, dtype=np.int64)
         coeff = np.ascontiguousarray(coeff, dtype=complex)
-        kappas = np.asarray(kappas, dtype=float)
+        steady = kappa == 0
         x_reach = max(abs(xd.max() - xl.min()), abs(xd.min() - xl.max())) / strip_width
         # The table's largest |X|, n, kappa and M, widened by the slack (see __init__).
         x_tab, n_tab, kappa_tab, mach_tab = self._bounds[6:10]
-        cover = np.array([n_tab, x_tab])
-        within = (kappas >= EXACT_BELOW) & (kappas <= kappa_tab) & (mach <= mach_tab)
-        # Each run of frequencies the table covers together, the others one by one.
-        for first, last in _true_runs(within):
+        if steady:  # the closed form (eqs 45, 68): exact everywhere
+            cover = np.array([np.inf, np.inf])
+        elif EXACT_BELOW <= kappa <= kappa_tab and mach <= mach_tab:
+            cover = np.array([n_tab, x_tab])
+        else:
+            cover = np.array([-1.0, -1.0])
+        if cover[0] < 0:
+            out[rows] = 0.0
+        else:
             self._fill_tabulated(
-                out[first:last], boxes, rows, image_sign, strip_width, coeff,
-                kappas[first:last], mach, int(min(n_max, cover[0])), min(x_reach, x_tab), cover,
+                out, (xd, sd, xl, sl), rows, image_sign, strip_width, coeff, kappa, mach,
+                int(min(n_max, cover[0])), min(x_reach, x_tab), cover,
             )  # fmt: skip
-        for q in np.flatnonzero(~within):
-            if kappas[q] == 0:  # the closed form (eqs 45, 68): exact everywhere
-                self._fill_tabulated(
-                    out[q : q + 1], boxes, rows, image_sign, strip_width, coeff,
-                    kappas[q : q + 1], mach, n_max, x_reach, np.array([np.inf, np.inf]),
-                )  # fmt: skip
-            else:
-                out[q, rows] = 0.0
-        # The terms beyond the table, by the exact kernel: of all terms where the table
-        # does not serve (beyond it, or in the exact band), else of those beyond its cover.
-        beyond = n_max > cover[0] or x_reach > cover[1]
-        for exact, left in ((~within & (kappas > 0), [-1.0, -1.0]), (within & beyond, cover)):
-            for first, last in _true_runs(exact):
-                _add_exact(
-                    out[first:last], boxes, rows, image_sign, strip_width, coeff,
-                    kappas[first:last], mach, np.asarray(left), n_max, x_reach,
-                    self._domain["x"][0],
-                )  # fmt: skip
+        if not steady and (n_max > cover[0] or x_reach > cover[1]):
+            _add_exact(out, (xd, sd, xl, sl), rows, image_sign, strip_width, coeff, kappa,
+                       mach, cover, n_max, x_reach, self._domain["x"][0])  # fmt: skip
 
     def _fill_tabulated(
-        self, out, boxes, rows, image_sign, strip_width, coeff, kappas, mach, n_max, x_hi, cover
+        self, out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, n_max, x_hi, cover
     ) -> None:
-        """:meth:`fill_matrices`' entries within ``cover`` into ``out[q]``, by the table at
-        ``kappas[q]`` (or, if they are 0, the closed form); those beyond are set to 0."""
+        """:meth:`fill_matrix`'s entries within ``cover``, by the table (or, steady, the
+        closed form); those beyond are set to 0."""
         from houbolt_tables.lookup import compiled
 
         xd, sd, xl, sl = boxes
-        steady = bool(kappas[0] == 0)
-        count = len(kappas)
-        g_re = g_im = _NO_NODES
-        counts, steps, starts = np.zeros(1, np.int64), np.ones(1), np.zeros(2, np.int64)
-        row_phase = column_phase = np.ones((2, len(xd), count), complex)
+        steady = kappa == 0
+        g, counts = _NO_PLANE[0], np.zeros(1, np.int64)
+        row_phase = column_phase = np.ones((2, len(xd)), complex)
         if steady:
-            planes, bridges, wakes = _NO_PLANE[None], _NO_PLANE, np.zeros((1, 1))
+            plane, bridge, wake = _NO_PLANE, _NO_PLANE[0], np.zeros(1)
         else:
             values = self._strips(n_max + 1)
             bridge = self._bridge_values() if self._c.has_bridge else None
-            tau = layout.kappa_coordinate(kappas, self._c.kappa0, self._c.kappa1)
-            planes, bridges = [], []
-            for q in range(count):
-                plane, near = self._plane(values[:, : n_max + 1], bridge, tau[q : q + 1],
-                                          np.array([mach]))  # fmt: skip
-                planes.append(plane)
-                bridges.append(_NO_PLANE[0] if near is None else near)
-            planes, bridges = np.ascontiguousarray(planes), np.ascontiguousarray(bridges)
-            wakes = np.stack([self._wake(tau[q : q + 1], np.arange(n_max + 1))
-                              for q in range(count)])  # fmt: skip
-            counts, steps, starts = compiled.g_layout(x_hi, n_max, kappas, float(mach))
+            tau = layout.kappa_coordinate(np.array([kappa]), self._c.kappa0, self._c.kappa1)
+            plane, bridge = self._plane(values[:, : n_max + 1], bridge, tau, np.array([mach]))
+            plane = np.ascontiguousarray(plane)
+            bridge = _NO_PLANE[0] if bridge is None else np.ascontiguousarray(bridge)
+            wake = self._wake(tau, np.arange(n_max + 1))
+            counts = compiled.g_counts(x_hi, n_max, float(kappa), float(mach))
             # Decoding G on its nodes costs about what as many entries do: worth it when
             # the matrix has many more entries than G has nodes (and the table has a
             # bridge, through which G crosses X = 0).
+            nodes = 2 * int(counts.sum())
             entries = len(rows) * len(xl) * (2 if image_sign else 1)
-            if self._c.has_bridge and entries > _DEPHASED_ABOVE * starts[-1]:
-                g_re, g_im = np.empty((starts[-1], count)), np.empty((starts[-1], count))
-                for q in range(count):
-                    compiled.dephased(
-                        counts, steps, starts, float(kappas[q]), float(mach), planes[q],
-                        bridges[q], wakes[q], self._compiled_axes, self._compiled_orders,
-                        self._compiled_params, g_re, g_im, q,
-                    )  # fmt: skip
-                phases = [_phases(kappa, mach, xd, xl, strip_width)[1:] for kappa in kappas]
-                row_phase = np.stack([row for row, _ in phases], axis=-1)
-                column_phase = np.stack([column for _, column in phases], axis=-1)
+            if self._c.has_bridge and entries > _DEPHASED_ABOVE * nodes:
+                g = compiled.dephased(
+                    counts, float(kappa), float(mach), plane, bridge, wake,
+                    self._compiled_axes, self._compiled_orders, self._compiled_params,
+                )  # fmt: skip
+                _, row_phase, column_phase = _phases(kappa, mach, xd, xl, strip_width)
         compiled.fill(
-            rows, _runs(sd[rows]), _runs(sl), xd, sd, xl, sl, float(strip_width),
-            float(image_sign), coeff, steady, kappas, float(mach), planes, bridges, wakes,
-            self._compiled_axes, self._compiled_orders, self._compiled_params, g_re, g_im,
-            counts, steps, starts, row_phase, column_phase, cover, out,
+            rows, _runs(sd[rows]), _runs(sl), xd, sd, xl, sl, float(strip_width), float(image_sign),
+            coeff, steady,
+            float(kappa), float(mach), plane, bridge, wake, self._compiled_axes,
+            self._compiled_orders, self._compiled_params, g, counts, row_phase, column_phase,
+            cover, out,
         )  # fmt: skip
 
     def _arrays(self, top, near_any) -> tuple[NDArray[np.complex64], NDArray | None]:
@@ -541,10 +498,9 @@ class KernelTable(Table):
 
 #: What the compiled loop reads as the bridge when no point is in it.
 _NO_BRIDGE = np.zeros((1, 1, 1, 1), np.complex64)
-#: What the matrix fill reads as the plane (and bridge) of a steady matrix.
+#: What the matrix fill reads as the plane (and bridge) of a steady matrix, and as G
+#: when it is not used.
 _NO_PLANE = np.zeros((1, 0, 0), complex)
-#: What the matrix fill reads as G's nodes when it does not use them.
-_NO_NODES = np.zeros((0, 0))
 #: A matrix fill decodes G (:func:`houbolt_tables.lookup.compiled.dephased`) first when
 #: it has this many times more entries than G has nodes.
 _DEPHASED_ABOVE = 4
@@ -553,11 +509,6 @@ _SORT_ABOVE = 1 << 12
 #: Points at one (kappa, M) above this many interpolate the table's (kappa, M) plane
 #: first (a few hundred microseconds, then a one-axis stencil per point).
 _PLANE_ABOVE = 1 << 11
-
-
-def _true_runs(mask: NDArray) -> NDArray[np.int64]:
-    """(first, last) of each run of True in ``mask``, shape (runs, 2)."""
-    return np.flatnonzero(np.diff(np.r_[0, mask.astype(np.int8), 0])).reshape(-1, 2)
 
 
 def _shared(kappa: NDArray, mach: NDArray) -> bool:
@@ -575,76 +526,58 @@ def _phases(kappa, mach, xd, xl, strip_width) -> tuple[NDArray, NDArray, NDArray
 
 
 def _add_exact(
-    out, boxes, rows, image_sign, strip_width, coeff, kappas, mach, cover, n_hi, x_hi, x_lo
+    out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, cover, n_hi, x_hi, x_lo
 ) -> None:
-    """Add to :meth:`KernelTable.fill_matrices`' rows of ``out[q]`` (at ``kappas[q]``) the
-    terms beyond ``cover`` (n, |X|; negative: all; ``n_hi`` the largest n, ``x_hi`` the
-    largest |X|, ``x_lo`` the smallest |X| the load strip may have) by the exact kernel:
-    from its increment on nodes of X off the load strip
-    (:func:`houbolt_tables.lookup.compiled.fill_beyond`) and of log |X| on it
+    """Add to :meth:`KernelTable.fill_matrix`'s rows the terms beyond ``cover`` (n, |X|;
+    negative: all; ``n_hi`` the largest n, ``x_hi`` the largest |X|, ``x_lo`` the smallest
+    |X| the load strip may have) by the exact kernel: from its increment on nodes of X off
+    the load strip (:func:`houbolt_tables.lookup.compiled.fill_beyond`) and of log |X| on it
     (:func:`houbolt_tables.lookup.compiled.fill_load_strip`), where the nodes are fewer
-    than the entries; otherwise entry by entry (:func:`_add_by_kernel`). The frequencies
-    share the nodes, and each entry's stencil and steady part."""
+    than the entries; otherwise entry by entry (:func:`_add_by_kernel`)."""
+    from houbolt_tables.kernels.steady import steady_kbar
     from houbolt_tables.lookup import compiled
 
     xd, sd, xl, sl = boxes
     # Only offsets beyond the cover need nodes, unless some |X| is beyond it too.
     n_lo = 1 if cover[0] < 0 or x_hi > cover[1] else int(cover[0]) + 1
-    counts, steps, starts = compiled.d_layout(x_hi, n_lo, n_hi, kappas, float(mach))
+    counts, steps, starts = compiled.d_layout(x_hi, n_lo, n_hi, float(kappa), float(mach))
     entries = len(rows) * len(xl) * (2 if image_sign else 1)
     if n_hi < n_lo or starts[-1] * _NODE_COST > entries:
-        for q, kappa in enumerate(kappas):
-            _add_by_kernel(out[q], boxes, rows, image_sign, strip_width, coeff, kappa, mach,
-                           cover)  # fmt: skip
+        _add_by_kernel(out, boxes, rows, image_sign, strip_width, coeff, kappa, mach, cover)
         return
     n = np.repeat(np.arange(n_hi + 1), np.maximum(2 * counts - 1, 0))
     k = np.arange(len(n)) - starts[n]
     x = (k - counts[n] + 1) * steps[n]
-    phases = [_phases(kappa, mach, xd, xl, strip_width) for kappa in kappas]
-    row_phase = np.stack([row for _, row, _ in phases], axis=-1)
-    column_phase = np.stack([column for _, _, column in phases], axis=-1)
+    slopes, row_phase, column_phase = _phases(kappa, mach, xd, xl, strip_width)
+    d = strip_kernel(x, n, np.full(len(x), kappa), np.full(len(x), mach)) - steady_kbar(x, n, mach)
+    d *= np.exp(-1j * slopes[(x > 0).astype(int)] * x)
     compiled.fill_beyond(
         rows, _runs(sd[rows]), _runs(sl), xd, sd, xl, sl, float(strip_width),
-        float(image_sign), coeff, float(mach), *_increments(x, n, kappas, mach, phases),
-        counts, steps, starts, row_phase, column_phase, cover, out,
+        float(image_sign), coeff, float(mach), d, counts, steps, starts, row_phase,
+        column_phase, cover, out,
     )  # fmt: skip
     if not (cover[0] < 0 or x_hi > cover[1]):
         return
     # The load strip's terms beyond the cover: from nodes of log |X| while the wake's phase
     # turns slowly enough between them, else entry by entry.
-    if kappas.max() * x_hi * compiled.D_LOG_STEP / (1 + mach) <= 0.2:
+    if kappa * x_hi * compiled.D_LOG_STEP / (1 + mach) <= 0.2:
         u = np.log(x_lo) + compiled.D_LOG_STEP * np.arange(
             -3, math.ceil(np.log(x_hi / x_lo) / compiled.D_LOG_STEP) + 4
         )
         x = np.concatenate([-np.exp(u), np.exp(u)])
-        d0 = _increments(x, np.zeros(len(x), np.int64), kappas, mach, phases)
+        zero = np.zeros(len(x), np.int64)
+        d0 = strip_kernel(x, zero, np.full(len(x), kappa), np.full(len(x), mach))
+        d0 = (d0 - steady_kbar(x, zero, mach)) * np.exp(-1j * slopes[(x > 0).astype(int)] * x)
         compiled.fill_load_strip(
             rows, _runs(sd[rows]), _runs(sl), xd, sd, xl, sl, float(strip_width), coeff,
-            float(mach), *(part.reshape(2, len(u), len(kappas)) for part in d0),
-            float(u[0]), row_phase, column_phase, cover, out,
+            float(mach), d0.reshape(2, -1), float(u[0]), row_phase, column_phase, cover, out,
         )  # fmt: skip
     else:
         for strip in np.unique(sd[rows]):
             own = rows[sd[rows] == strip]
             senders = np.flatnonzero(sl == strip)
-            for q, kappa in enumerate(kappas):
-                _add_by_kernel(out[q], (xd, sd, xl, sl), own, 0.0, strip_width, coeff, kappa,
-                               mach, cover, senders)  # fmt: skip
-
-
-def _increments(x, n, kappas, mach, phases) -> tuple[NDArray, NDArray]:
-    """D = (F - F_steady) exp(-i a X) at the nodes (x, n) for each kappa (``phases``: theirs
-    from :func:`_phases`), its real and imaginary parts, shape (nodes, len(kappas)) each:
-    the exact kernel at all of them in one call, the steady part once."""
-    from houbolt_tables.kernels.steady import steady_kbar
-
-    count = len(kappas)
-    f = strip_kernel(np.tile(x, count), np.tile(n, count), np.repeat(kappas, len(x)),
-                     np.full(count * len(x), mach))  # fmt: skip
-    side = (x > 0).astype(int)
-    d = f.reshape(count, len(x)) - steady_kbar(x, n, mach)
-    d = (d * np.exp(-1j * np.stack([slopes[side] for slopes, _, _ in phases]) * x)).T
-    return np.ascontiguousarray(d.real), np.ascontiguousarray(d.imag)
+            _add_by_kernel(out, (xd, sd, xl, sl), own, 0.0, strip_width, coeff, kappa, mach,
+                           cover, senders)  # fmt: skip
 
 
 #: What one node of the exact increment costs against one entry of the exact kernel's

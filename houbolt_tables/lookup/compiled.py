@@ -297,10 +297,11 @@ def lookup(x, n, kappa, mach, values, bridge, wake, axes, params, out) -> None:
         Points; x nonzero where n = 0, all within the table's domain.
     n : 1-D int64
         Strip offsets, >= 0.
-    values : complex64 (side, n, tau, sigma, u)
-        ``T`` (at least the strips asked for read).
-    bridge : complex64 (n_bridge, tau, sigma, x_bridge)
-        ``T_bridge`` (any shape if no point has ``|x| < x_near``).
+    values : float32 (side, n, tau, sigma, 2 u), C-contiguous
+        ``T`` (at least the strips asked for read), as floats: the complex64 array's
+        ``view(np.float32)``.
+    bridge : float32 (n_bridge, tau, sigma, 2 x_bridge), C-contiguous
+        ``T_bridge`` likewise (any shape if no point has ``|x| < x_near``).
     wake : float64 (n, tau_wake)
         The wake constant.
     axes : float64 (5, 3)
@@ -312,8 +313,6 @@ def lookup(x, n, kappa, mach, values, bridge, wake, axes, params, out) -> None:
     out : 1-D complex128
         The result.
     """
-    # Their float32 views, for _rows_sum: no copy (the table's arrays are C-contiguous).
-    values, bridge = (np.ascontiguousarray(a).view(np.float32) for a in (values, bridge))
     run = _parallel if len(x) > _TASK else _points_all
     run(x, n, kappa, mach, values, bridge, wake, axes, params, out)
 

@@ -56,8 +56,10 @@ class KernelTable(Table):
         self._values = (
             np.empty(contents.shape, dtype=np.complex64)
             if contents.values is None
-            else contents.values
+            else np.ascontiguousarray(contents.values)
         )
+        # The compiled lookup reads the values as floats (two per value), through this view.
+        self._floats = self._values.view(np.float32)
         self._strips_read = len(contents.n) if contents.values is not None else 0
         self._bridge = contents.bridge
         # Contents not yet written (the generator's own check) are of the current version.
@@ -409,10 +411,11 @@ class KernelTable(Table):
         (:mod:`houbolt_tables.lookup.compiled`) into ``out``."""
         from houbolt_tables.lookup import compiled
 
-        values, bridge = self._arrays(top, near_any)
+        self._strips(top + 1)
+        bridge = self._bridge_values().view(np.float32) if near_any else _NO_BRIDGE
         compiled.lookup(
-            x, n, kappa, mach, values, _NO_BRIDGE if bridge is None else bridge, self._c.wake,
-            self._compiled_axes, self._compiled_params, out,
+            x, n, kappa, mach, self._floats, bridge, self._c.wake, self._compiled_axes,
+            self._compiled_params, out,
         )  # fmt: skip
 
     def _scattered(self, x, n, kappa, mach, exact, top, near_any) -> NDArray[np.complex128]:
@@ -497,7 +500,7 @@ class KernelTable(Table):
 
 
 #: What the compiled loop reads as the bridge when no point is in it.
-_NO_BRIDGE = np.zeros((1, 1, 1, 1), np.complex64)
+_NO_BRIDGE = np.zeros((1, 1, 1, 2), np.float32)
 #: What the matrix fill reads as the plane (and bridge) of a steady matrix, and as G
 #: when it is not used.
 _NO_PLANE = np.zeros((1, 0, 0), complex)

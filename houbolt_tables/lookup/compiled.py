@@ -7,7 +7,7 @@ hundreds of small array operations. Here each point is one pass of a loop:
 its stencils, its 216 table values and its decoding, in registers. The
 arithmetic is that of :mod:`houbolt_tables.lookup.interp`,
 :mod:`houbolt_tables.lookup.strip.transform` and :mod:`houbolt_tables.kernels.steady`, which remain
-the reference (the tests hold the two to 1e-13); the point loop runs on all
+the reference (the tests hold the two to 1e-12); the point loop runs on all
 cores (``prange``).
 
 Compiled on first use and cached on disk by numba (in ``__pycache__`` beside
@@ -156,7 +156,7 @@ def _rows_sum(typingctx, data, start, stride_a, stride_b, weights):
     for c < 12, in float64 from float32 ``data`` (1-D): the 36 rows of a point's stencils
     in tau and sigma, each its six complex64 values along X as 12 floats, summed with the
     products of their weights. Four lanes at a time (AVX): numba leaves LLVM's SLP
-    vectorizer off (it miscompiled), and as a scalar loop this sum took two thirds of a
+    vectorizer off (it miscompiled), and as a scalar loop this sum took more than half of a
     lookup. Each lane adds its rows in the order a plain loop would, multiplying and
     adding apart (no fused multiply-add): the same rounding as a loop without fastmath."""
     lanes = ir.VectorType(ir.DoubleType(), 4)
@@ -198,7 +198,8 @@ def _rows_sum(typingctx, data, start, stride_a, stride_b, weights):
         return result
 
     if not (isinstance(data, types.Array) and data.dtype == types.float32 and data.ndim == 1
-            and data.layout == "C"):  # fmt: skip
+            and data.layout == "C" and isinstance(weights, types.Array)
+            and weights.dtype == types.float64):  # fmt: skip
         return None
     return types.UniTuple(types.float64, 12)(data, start, stride_a, stride_b, weights), codegen
 
@@ -241,8 +242,9 @@ def _points(first, last, x, n, kappa, mach, values, bridge, wake, axes, params, 
             start = (((ni - 1) * taus + jt) * sigmas + js) * bridge_row + 2 * jx
             s = _rows_sum(flat_bridge, start, sigmas * bridge_row, bridge_row, w36)
         else:
-            start = ((((1 if xp > 0 else 0) * strips + ni) * taus + jt) * sigmas + js) * row
-            s = _rows_sum(flat, start + 2 * jx, sigmas * row, row, w36)
+            side = 1 if xp > 0 else 0
+            start = (((side * strips + ni) * taus + jt) * sigmas + js) * row + 2 * jx
+            s = _rows_sum(flat, start, sigmas * row, row, w36)
         t_re = s[0] * w0 + s[2] * w1 + s[4] * w2 + s[6] * w3 + s[8] * w4 + s[10] * w5
         t_im = s[1] * w0 + s[3] * w1 + s[5] * w2 + s[7] * w3 + s[9] * w4 + s[11] * w5
         c_n = 0.0

@@ -80,10 +80,27 @@ def _side_stencil(x, count, step):
     """The six-point stencil at X = ``x`` on nodes that run from X = 0 with ``step``,
     ``count`` on each side, stored upstream side first (X = (k - count + 1) step, k <
     2 count - 1), each side on its own nodes: (index of the first node, six weights)."""
-    side = x > 0
-    start = 0.0 if side else -(count - 1) * step
-    first, w0, w1, w2, w3, w4, w5 = _stencil6((x - start) / step, count)
-    return (count - 1 if side else 0) + first, w0, w1, w2, w3, w4, w5
+    downstream = x > 0
+    # By the inverse step, which a loop over X computes once.
+    q = x * (1.0 / step) + (0.0 if downstream else count - 1.0)
+    first, w0, w1, w2, w3, w4, w5 = _stencil6(q, count)
+    return first + (count - 1 if downstream else 0), w0, w1, w2, w3, w4, w5
+
+
+@numba.njit(cache=True, inline="always")
+def _row_stencils(xi, xl, c0, c1, lam, count, step, xs, firsts, weights):
+    """:func:`_side_stencil` at X = (``xi`` - xl[j]) / ``lam`` for the columns j = ``c0`` ..
+    ``c1`` - 1 of one block row: X into ``xs``, the first nodes into ``firsts`` and the
+    weights into ``weights`` (6, c1 - c0). A loop apart from the sums, without branches,
+    so that the compiler runs it four columns at a time (AVX): this halves a swept
+    matrix's fill."""
+    for j in range(c1 - c0):
+        x = (xi - xl[c0 + j]) / lam
+        xs[j] = x
+        (
+            firsts[j], weights[0, j], weights[1, j], weights[2, j], weights[3, j],
+            weights[4, j], weights[5, j],
+        ) = _side_stencil(x, count, step)  # fmt: skip
 
 
 @numba.njit(cache=True, inline="always")
@@ -93,6 +110,51 @@ def _sum6(row, k, w0, w1, w2, w3, w4, w5):
         row[k] * w0 + row[k + 1] * w1 + row[k + 2] * w2
         + row[k + 3] * w3 + row[k + 4] * w4 + row[k + 5] * w5
     )  # fmt: skip
+
+
+@intrinsic
+def _nodes_sum(typingctx, row, k, w0, w1, w2, w3, w4, w5):
+    """``row[k:k + 6]`` (complex128) weighted by the six weights, as :func:`_sum6` but by
+    vectors of four doubles: three loads of two complex values each instead of twelve
+    loads of one double (a matrix's fill is bound by its loads). Real and imaginary parts
+    each sum their even and their odd nodes apart, then the two: multiplying and adding
+    apart (no fused multiply-add), so every path through G rounds alike."""
+    lanes = ir.VectorType(ir.DoubleType(), 4)
+    lane = [ir.Constant(ir.IntType(32), q) for q in range(4)]
+
+    def codegen(context, builder, signature, args):
+        data = context.make_array(signature.args[0])(context, builder, args[0]).data
+        start = args[1]
+        weights = args[2:]
+        total = None
+        for q in range(3):
+            pair = builder.load(
+                builder.bitcast(
+                    builder.gep(data, [builder.add(start, ir.Constant(start.type, 2 * q))]),
+                    lanes.as_pointer(),
+                ),
+                align=8,
+            )
+            scale = ir.Constant(lanes, ir.Undefined)
+            for position, weight in enumerate(
+                (weights[2 * q], weights[2 * q], weights[2 * q + 1], weights[2 * q + 1])
+            ):
+                scale = builder.insert_element(scale, weight, lane[position])
+            term = builder.fmul(pair, scale)
+            total = term if total is None else builder.fadd(total, term)
+        real = builder.fadd(builder.extract_element(total, lane[0]),
+                            builder.extract_element(total, lane[2]))  # fmt: skip
+        imag = builder.fadd(builder.extract_element(total, lane[1]),
+                            builder.extract_element(total, lane[3]))  # fmt: skip
+        result = context.make_complex(builder, types.complex128)
+        result.real, result.imag = real, imag
+        return result._getvalue()
+
+    if not (isinstance(row, types.Array) and row.dtype == types.complex128 and row.ndim == 1
+            and row.layout == "C" and isinstance(k, types.Integer)
+            and all(isinstance(w, types.Float) for w in (w0, w1, w2, w3, w4, w5))):  # fmt: skip
+        return None
+    return types.complex128(row, types.int64, *(types.float64,) * 6), codegen
 
 
 @numba.njit(cache=True, inline="always")
@@ -615,15 +677,22 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
     """
     beta2 = 1.0 - mach * mach
     blocks = len(column_runs) - 1
+    column_factor = np.empty_like(column_phase)
+    for side in range(2):
+        for j in range(len(coeff)):
+            column_factor[side, j] = coeff[j] * column_phase[side, j]
+    widest = np.max(column_runs[1:] - column_runs[:-1])
     for task in numba.prange((len(row_runs) - 1) * blocks):
         a, b = task // blocks, task % blocks
         w = np.empty(_MAX_ORDER)
+        xs, firsts = np.empty(widest), np.empty((2, widest), np.int64)
+        weights = np.empty((2, 6, widest))
         n1 = abs(sd[rows[row_runs[a]]] - sl[column_runs[b]])
         n2 = sd[rows[row_runs[a]]] + sl[column_runs[b]] + 1
         if g.shape[1] > 0 and n1 > 0 and _block_by_g(
             row_runs[a], row_runs[a + 1], column_runs[b], column_runs[b + 1], n1, n2, rows, xd,
-            xl, lam, image_sign, coeff, kappa, mach, g, counts, row_phase, column_phase,
-            cover, out,
+            xl, lam, image_sign, column_factor, kappa, mach, g, counts, row_phase, cover, out,
+            xs, firsts, weights,
         ):  # fmt: skip
             continue
         for r, j in np.ndindex(row_runs[a + 1] - row_runs[a], column_runs[b + 1] - column_runs[b]):
@@ -642,29 +711,39 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
 
 
 @numba.njit(cache=True, inline="always")
-def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, coeff, kappa, mach, g,
-                counts, row_phase, column_phase, cover, out):  # fmt: skip
+def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, column_factor, kappa,
+                mach, g, counts, row_phase, cover, out, xs, firsts, weights):  # fmt: skip
     """One block of :func:`fill` off the load strip (offsets ``n1`` and, for the image,
-    ``n2``) from G, when both terms are covered and share G's node step (the common case:
-    one stencil serves both, and one phase factor); False (nothing done) otherwise."""
+    ``n2``) from G, when both terms are covered; False (nothing done) otherwise.
+    ``column_factor``: each column's coefficient times its phase; ``xs``, ``firsts`` (2,
+    c1 - c0) and ``weights`` (2, 6, c1 - c0): scratch for :func:`_row_stencils`."""
     image = image_sign != 0.0
-    step = g_step(n1, kappa, mach)
-    if n1 > cover[0] or (image and (n2 > cover[0] or g_step(n2, kappa, mach) != step)):
+    if n1 > cover[0] or (image and n2 > cover[0]):
         return False
-    count = counts[n1]
+    step1 = g_step(n1, kappa, mach)
+    step2 = g_step(n2, kappa, mach) if image else step1
+    # Each term its own stencil where their steps differ; one for both where they agree.
+    second = 1 if image and step2 != step1 else 0
+    g1, g2 = g[n1], g[n2 if image else n1]
     for r in range(r1 - r0):
         i = rows[r0 + r]
-        for j in range(c0, c1):
-            x = (xd[i] - xl[j]) / lam
+        _row_stencils(xd[i], xl, c0, c1, lam, counts[n1], step1, xs, firsts[0], weights[0])
+        if second:
+            _row_stencils(xd[i], xl, c0, c1, lam, counts[n2], step2, xs, firsts[1],
+                          weights[1])  # fmt: skip
+        for j in range(c1 - c0):
+            x = xs[j]
             if abs(x) > cover[1]:
-                out[i, j] = 0.0
+                out[i, c0 + j] = 0.0
                 continue
-            side = 1 if x > 0 else 0
-            k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, count, step)
-            t = _sum6(g[n1], k, w0, w1, w2, w3, w4, w5)
+            w = weights[0, :, j]
+            t = _nodes_sum(g1, firsts[0, j], w[0], w[1], w[2], w[3], w[4], w[5])
             if image:
-                t += image_sign * _sum6(g[n2], k, w0, w1, w2, w3, w4, w5)
-            out[i, j] = coeff[j] * (t * row_phase[side, i] * column_phase[side, j])
+                w = weights[second, :, j]
+                t += image_sign * _nodes_sum(g2, firsts[second, j], w[0], w[1], w[2], w[3],
+                                             w[4], w[5])  # fmt: skip
+            side = 1 if x > 0 else 0
+            out[i, c0 + j] = t * row_phase[side, i] * column_factor[side, c0 + j]
     return True
 
 
@@ -681,7 +760,7 @@ def _entry(x, n, i, j, steady, kappa, mach, beta2, plane, bridge, wake_n, axes, 
         # Each side's own nodes: a stencil never reaches across X = 0.
         side = 1 if x > 0 else 0
         k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, counts[n], g_step(n, kappa, mach))
-        t = _sum6(g[n], k, w0, w1, w2, w3, w4, w5)
+        t = _nodes_sum(g[n], k, w0, w1, w2, w3, w4, w5)
         return t * row_phase[side, i] * column_phase[side, j]
     return _plane_value(x, n, kappa, mach, beta2, plane, bridge, wake_n, axes, orders, params, w)
 
@@ -751,7 +830,7 @@ def _beyond_entry(x, n, i, j, beta2, d, counts, steps, starts, row_phase, column
     """F(x, n) of :func:`fill_beyond`'s entry (i, j), n >= 1."""
     side = 1 if x > 0 else 0
     k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, counts[n], steps[n])
-    t = _sum6(d, starts[n] + k, w0, w1, w2, w3, w4, w5)
+    t = _nodes_sum(d, starts[n] + k, w0, w1, w2, w3, w4, w5)
     return t * row_phase[side, i] * column_phase[side, j] + _strip_average(x, n, beta2)
 
 
@@ -813,6 +892,6 @@ def fill_load_strip(rows, row_runs, column_runs, xd, sd, xl, sl, lam, coeff, mac
             first, w0, w1, w2, w3, w4, w5 = _stencil6(
                 (math.log(abs(x)) - u_lo) / D_LOG_STEP, count
             )  # fmt: skip
-            t = _sum6(d0[side], first, w0, w1, w2, w3, w4, w5)
+            t = _nodes_sum(d0[side], first, w0, w1, w2, w3, w4, w5)
             value = t * row_phase[side, i] * column_phase[side, j] + _strip_average(x, 0, beta2)
             out[i, j] += coeff[j] * value

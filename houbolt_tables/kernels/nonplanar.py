@@ -24,7 +24,8 @@ instead of oscillating: down to ``Im tau = -pi/2`` and along it. Along one strip
 share the receiver's spanwise offset, so their I0, J0 differ only by the integral between
 their u1: the most downstream box takes the contour, the others add short segments.
 
-Compiled with numba on first use and cached on disk, as :mod:`houbolt_tables.lookup.compiled`.
+Compiled with numba on first use and cached on disk, with numpy's error model, as
+:mod:`houbolt_tables.lookup.compiled`.
 """
 
 from __future__ import annotations
@@ -55,14 +56,14 @@ NO_COVER = np.array([1.0, -1.0, 0.0])
 _CUT = 40.0
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _exp_minus_asinh(u):
     """exp(-asinh u) = sqrt(1 + u^2) - u, without cancellation for u > 0."""
     c = math.sqrt(1.0 + u * u)
     return 1.0 / (c + u) if u > 0 else c - u
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def tail_integrals(u1, k, nodes, weights):
     """(I0, J0) from u1 to infinity for k > 0, by the deformed contour.
 
@@ -117,7 +118,7 @@ def tail_integrals(u1, k, nodes, weights):
     return i0, j0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def segment_integrals(ta, tb, ua, ub, k, nodes, weights, fewest):
     """(int g e^{-iku} du, int u g e^{-iku} du) over [ua, ub], g = 1 - u/sqrt(1+u^2),
     with ta, tb = asinh(ua), asinh(ub).
@@ -153,13 +154,13 @@ def segment_integrals(ta, tb, ua, ub, k, nodes, weights, fewest):
     return i0, j0
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _g(u, c):
     """1 - u/sqrt(1 + u^2) without cancellation (c = sqrt(1 + u^2))."""
     return 1.0 / (c * (c + u)) if u > 0 else 1.0 - u / c
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _increment(i0, j0, u1, k1, r1, big_r, mach, beta2, t1, t2, phase):
     """K(k) - K(0) of Landahl's kernel from its I0, J0 (the steady part is the
     horseshoe's): ``e^{-i w x0/U} (K1 T1 + K2 T2 / r1^2) / r1^2``, ``phase`` the
@@ -187,7 +188,7 @@ def _increment(i0, j0, u1, k1, r1, big_r, mach, beta2, t1, t2, phase):
     return (phase * (k1_ * t1 + k2_ * t2 / r2) - (k1_0 * t1 + k2_0 * t2 / r2)) / r2
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _sheet_residual(i0_zero, i0_far, u1, k1, r1, big_r, mach, t1, x0, omega_over_u):
     """:func:`_increment` less the wake's doublet line, for a receiver in the sender's
     plane (T2 = 0) and downstream of it (u1 < 0), without cancellation as r1 -> 0.
@@ -209,7 +210,7 @@ def _sheet_residual(i0_zero, i0_far, u1, k1, r1, big_r, mach, t1, x0, omega_over
     return t1 * (phase * (h1 * e1 - 1j * k1 * d - mr * e1 / c) - h1 + mr / c) / (r1 * r1)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _span_order(distance, half):
     """Row of the spanwise Gauss rule for a receiver ``distance`` from a line of
     half-width ``half`` (in the spanwise plane), at least a fifth of the half-width
@@ -229,7 +230,7 @@ def _span_order(distance, half):
     return 5
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def span_rule(
     foot, distance, half, rate, span_nodes, span_weights, span_orders, nodes, weights, t, w
 ):
@@ -283,7 +284,7 @@ def span_rule(
     return count
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _sheet_rule(foot, half, longest, nodes, weights, t, w):
     """:func:`span_rule` for a receiver on the line's wake sheet, its foot inside the line.
 
@@ -316,7 +317,7 @@ def _sheet_rule(foot, half, longest, nodes, weights, t, w):
     return count
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def add_block(
     out, rows, rx, ry, rz, rny, rnz,
     strip_first, strip_y, strip_z, strip_ny, strip_nz, box_x, box_coeff, box_col,
@@ -353,7 +354,7 @@ def add_block(
             )  # fmt: skip
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _factor(j, px, box_x, box_coeff, sign, covered_strip, lam, x_cover):
     """Box j's factor in :func:`add_strip`: zero for a pair the table covers."""
     if covered_strip and abs(px - box_x[j]) / lam <= x_cover:
@@ -361,7 +362,7 @@ def _factor(j, px, box_x, box_coeff, sign, covered_strip, lam, x_cover):
     return sign * box_coeff[j]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def add_strip(
     row, px, py, pz, nry, nrz, first, last, qy, qz, nsy, nsz, box_x, box_coeff, box_col,
     half, omega_over_u, mach, beta2, sign, cover, span_nodes, span_weights, span_orders,
@@ -508,7 +509,7 @@ def add_strip(
             )
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def coplanar_points(x, n, kappa, mach, out, span_nodes, span_weights, span_orders, nodes, weights):
     """Scheme I's kernel F_n(X; kappa, M) at each point (x, n, kappa, mach) in one plane
     (:func:`houbolt_tables.kernels.strip.strip_kernel`): the receiver at (x, n, 0), a unit

@@ -11,7 +11,10 @@ the reference (the tests hold the two to 1e-12); the point loop runs on all
 cores (``prange``).
 
 Compiled on first use and cached on disk by numba (in ``__pycache__`` beside
-this file, or numba's user cache folder where that cannot be written).
+this file, or numba's user cache folder where that cannot be written), with numpy's
+error model: a division is the processor's, without Python's test for a zero divisor,
+which would keep the compiler from running a loop four values at a time (the callers
+pass checked points, and no divisor here is zero).
 """
 
 from __future__ import annotations
@@ -28,7 +31,7 @@ _FOUR_PI = 4.0 * math.pi
 _MAX_ORDER = 8
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _stencil(coord, start, step, size, order, weights):
     """First node of ``coord``'s centred stencil; its Lagrange weights into ``weights``
     (as :func:`houbolt_tables.lookup.interp.stencil`)."""
@@ -55,7 +58,7 @@ def _stencil(coord, start, step, size, order, weights):
     return first
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _stencil6(q, size):
     """:func:`_stencil` of order 6 at ``q`` >= 0 in units of a uniform axis' step from its
     first node, as (first node, six weights): scalars and constant denominators for the
@@ -75,7 +78,7 @@ def _stencil6(q, size):
     )
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _side_stencil(x, count, step):
     """The six-point stencil at X = ``x`` on nodes that run from X = 0 with ``step``,
     ``count`` on each side, stored upstream side first (X = (k - count + 1) step, k <
@@ -87,7 +90,7 @@ def _side_stencil(x, count, step):
     return first + (count - 1 if downstream else 0), w0, w1, w2, w3, w4, w5
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _row_stencils(xi, xl, c0, c1, lam, count, step, xs, firsts, weights):
     """:func:`_side_stencil` at X = (``xi`` - xl[j]) / ``lam`` for the columns j = ``c0`` ..
     ``c1`` - 1 of one block row: X into ``xs``, the first nodes into ``firsts`` and the
@@ -103,7 +106,7 @@ def _row_stencils(xi, xl, c0, c1, lam, count, step, xs, firsts, weights):
         ) = _side_stencil(x, count, step)  # fmt: skip
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _sum6(row, k, w0, w1, w2, w3, w4, w5):
     """``row[k:k + 6]`` weighted by the six weights."""
     return (
@@ -157,24 +160,39 @@ def _nodes_sum(typingctx, row, k, w0, w1, w2, w3, w4, w5):
     return types.complex128(row, types.int64, *(types.float64,) * 6), codegen
 
 
-@numba.njit(cache=True, inline="always")
+@intrinsic
+def _sqrt(typingctx, x):
+    """``math.sqrt`` as the processor's instruction (``llvm.sqrt``: IEEE, correctly rounded,
+    so the same bits as libm's). numba calls libm's ``sqrt`` instead, and a loop with a
+    call in it is not vectorized."""
+
+    def codegen(context, builder, signature, args):
+        root = builder.module.declare_intrinsic("llvm.sqrt", [ir.DoubleType()])
+        return builder.call(root, args)
+
+    if not isinstance(x, types.Float):
+        return None
+    return types.float64(types.float64), codegen
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _antiderivative(x, y, beta2):
     """As :func:`houbolt_tables.kernels.steady._antiderivative`."""
-    r = math.sqrt(x * x + beta2 * y * y)
+    r = _sqrt(x * x + beta2 * y * y)
     ax = abs(x)
     if x < 0:
         return beta2 * y / (ax * (r + ax)) / _FOUR_PI
     return -(x + r) / (x * y) / _FOUR_PI
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _strip_average(x, n, beta2):
     """As :func:`houbolt_tables.kernels.steady.strip_average` (steady kernel, closed form)."""
     if n == 0:
         return 2.0 * _antiderivative(x, 0.5, beta2)
     a, b = n - 0.5, n + 0.5
-    sa = math.sqrt(x * x / (a * a) + beta2)
-    sb = math.sqrt(x * x / (b * b) + beta2)
+    sa = _sqrt(x * x / (a * a) + beta2)
+    sb = _sqrt(x * x / (b * b) + beta2)
     ax = abs(x)
     if x < 0:
         bracket = (beta2 / (sa + ax / a) + beta2 / (sb + ax / b)) / (sa + sb)
@@ -183,7 +201,7 @@ def _strip_average(x, n, beta2):
     return (1.0 / a - 1.0 / b) * bracket / _FOUR_PI
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _steady_wake(n):
     """As :func:`houbolt_tables.kernels.steady.steady_wake`."""
     if n == 0:
@@ -191,13 +209,13 @@ def _steady_wake(n):
     return (1.0 / (n - 0.5) - 1.0 / (n + 0.5)) / (2.0 * math.pi)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _phase(x, n, kappa, mach, beta2):
     """As :func:`houbolt_tables.lookup.strip.transform.acoustic_phase`."""
-    return kappa * mach * (mach * x - math.sqrt(x * x + beta2 * n * n)) / beta2
+    return kappa * mach * (mach * x - _sqrt(x * x + beta2 * n * n)) / beta2
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _wake_weight(x, n, handover, power):
     """As :func:`houbolt_tables.lookup.strip.transform.wake_weight`."""
     if x <= 0:
@@ -266,7 +284,7 @@ def _rows_sum(typingctx, data, start, stride_a, stride_b, weights):
     return types.UniTuple(types.float64, 12)(data, start, stride_a, stride_b, weights), codegen
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _points(first, last, x, n, kappa, mach, values, bridge, wake, axes, params, out):
     """Points ``first .. last - 1`` of :func:`lookup` (six-point stencils on every axis;
     ``values`` and ``bridge`` as float32, their last axis of 2 floats per value). Not
@@ -316,7 +334,7 @@ def _points(first, last, x, n, kappa, mach, values, bridge, wake, axes, params, 
         out[p] = _decode(complex(t_re, t_im), xp, ni, kp, mp, beta2, c_n, near, handover, power)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _decode(t, xp, ni, kp, mp, beta2, c_n, near, handover, power):
     """The kernel F from the interpolated ``T`` (or ``T_bridge`` where ``near``), as
     :func:`houbolt_tables.lookup.strip.transform.decode` (and ``decode_bridge``); ``c_n``
@@ -339,7 +357,7 @@ def _decode(t, xp, ni, kp, mp, beta2, c_n, near, handover, power):
 _TASK = 2048
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def _parallel(x, n, kappa, mach, values, bridge, wake, axes, params, out):
     tasks = (len(x) + _TASK - 1) // _TASK
     for task in numba.prange(tasks):
@@ -381,7 +399,7 @@ def lookup(x, n, kappa, mach, values, bridge, wake, axes, params, out) -> None:
     run(x, n, kappa, mach, values, bridge, wake, axes, params, out)
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def table_order(x, n, kappa, mach, exact, axes, params, strips, parts):
     """The points in table order, by (side, n, tau cell), and those marked ``exact`` last:
     neighbouring points then share their stencils' cache lines (a tau cell's rows, about
@@ -426,12 +444,12 @@ def table_order(x, n, kappa, mach, exact, axes, params, strips, parts):
     return order, xs, ns, ks, ms, tabulated
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def _points_all(x, n, kappa, mach, values, bridge, wake, axes, params, out):
     _points(0, len(x), x, n, kappa, mach, values, bridge, wake, axes, params, out)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def scan(x, n, kappa, mach, bounds, exact):
     """Whether every point is valid and within reach, the largest n of the points the
     table answers off its bridge (-1 if none), whether any of those is in the bridge, and
@@ -501,7 +519,7 @@ def scan(x, n, kappa, mach, bounds, exact):
 G_STEP = 0.01
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def g_step(n, kappa, mach):
     """Node spacing of G on strip offset n at (kappa, M) (:data:`G_STEP`)."""
     step = G_STEP if n <= 3 else 2.0 * G_STEP if n <= 9 else 0.5 * G_STEP * n
@@ -512,7 +530,7 @@ def g_step(n, kappa, mach):
     return step
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def g_counts(x_hi, n_max, kappa, mach):
     """Nodes of G on each side of X = 0 (0 included) for each n = 0 .. ``n_max``, to reach
     ``x_hi``."""
@@ -522,7 +540,7 @@ def g_counts(x_hi, n_max, kappa, mach):
     return counts
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _offset(i, j, xd, sd, xl, sl, lam, image):
     """(X, n) of receiving box i and loaded box j (or j's mirror image)."""
     x = (xd[i] - xl[j]) / lam
@@ -530,7 +548,7 @@ def _offset(i, j, xd, sd, xl, sl, lam, image):
     return x, n
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def offset_extremes(rows, xd, sd, xl, sl, lam, image):
     """Over receiving boxes ``rows`` and all loaded boxes: the largest n, the smallest
     |X| with n = 0, the smallest |X| with n != 0 and the largest |X| (inf: no such pair).
@@ -553,7 +571,7 @@ def offset_extremes(rows, xd, sd, xl, sl, lam, image):
     return n_hi.max(), on_lo.min(), off_lo.min(), x_hi.max()
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _plane_value(x, n, kappa, mach, beta2, plane, bridge, wake_n, axes, orders, params, w):
     """F at (x, n) from the table's plane at one (kappa, M) (``w``: stencil scratch)."""
     near = abs(x) < params[2] and n > 0
@@ -573,7 +591,7 @@ def _plane_value(x, n, kappa, mach, beta2, plane, bridge, wake_n, axes, orders, 
     return _decode(t, x, n, kappa, mach, beta2, c_n, near, params[3], params[4])
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def plane_points(x, n, kappa, mach, plane, bridge, wake_n, axes, orders, params, out):
     """F at points sharing one (kappa, M), from the table's plane there (arguments as
     :func:`fill`; ``wake_n`` and ``plane`` hold every n off the bridge)."""
@@ -586,7 +604,7 @@ def plane_points(x, n, kappa, mach, plane, bridge, wake_n, axes, orders, params,
                                   orders, params, w)  # fmt: skip
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def lattice_fill(f, which, place, coeff, add, out):
     """``out[r m + a, s m + b] (+)= coeff[s m + b] f[which[r, s] U + place[a, b]]`` (added
     with ``add``, else set): the matrix of a grid whose S strips all have the same m boxes,
@@ -606,7 +624,7 @@ def lattice_fill(f, which, place, coeff, add, out):
                 out[i, j] = out[i, j] + value if add else value
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def dephased(counts, kappa, mach, plane, bridge, wake_n, axes, orders, params):
     """G = F exp(-i a X) (module comment) for n = 1 .. len(counts) - 1 (row 0 unused) on
     the nodes X = (k - counts[n] + 1) g_step(n), k < 2 counts[n] - 1: ``counts[n]`` nodes
@@ -626,7 +644,7 @@ def dephased(counts, kappa, mach, plane, bridge, wake_n, axes, orders, params):
     return out
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, steady, kappa,
          mach, plane, bridge, wake_n, axes, orders, params, g, counts, row_phase,
          column_phase, cover, out):  # fmt: skip
@@ -710,7 +728,7 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
             out[i, j] = coeff[j] * value
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, column_factor, kappa,
                 mach, g, counts, row_phase, cover, out, xs, firsts, weights):  # fmt: skip
     """One block of :func:`fill` off the load strip (offsets ``n1`` and, for the image,
@@ -747,7 +765,7 @@ def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, column_fa
     return True
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _entry(x, n, i, j, steady, kappa, mach, beta2, plane, bridge, wake_n, axes, orders,
            params, g, counts, row_phase, column_phase, cover, w):  # fmt: skip
     """F(x, n) of :func:`fill`'s entry (i, j): the steady closed form, G's stencil or the
@@ -765,7 +783,7 @@ def _entry(x, n, i, j, steady, kappa, mach, beta2, plane, bridge, wake_n, axes, 
     return _plane_value(x, n, kappa, mach, beta2, plane, bridge, wake_n, axes, orders, params, w)
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def mirror_rows(rows, mirror, out):
     """``out[i, j] = out[mirror[i], mirror[j]]`` for i in ``rows`` (a grid that is its own
     mirror image: the port rows repeat the starboard rows)."""
@@ -794,7 +812,7 @@ def mirror_rows(rows, mirror, out):
 D_STEP = 0.05
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def d_step(n, kappa, mach):
     """Node spacing of D on strip offset n at (kappa, M) (:data:`D_STEP`)."""
     # The kernel's scale in X is beta n (R = sqrt(X^2 + beta^2 n^2)).
@@ -808,7 +826,7 @@ def d_step(n, kappa, mach):
     return step
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, error_model="numpy")
 def d_layout(x_hi, n_lo, n_hi, kappa, mach):
     """Nodes of D for n = ``n_lo`` .. ``n_hi`` (>= 1; none for the others) to reach
     ``x_hi``: per n its ``count`` of nodes a side (X = 0 included), its ``step`` and the
@@ -825,42 +843,57 @@ def d_layout(x_hi, n_lo, n_hi, kappa, mach):
     return counts, steps, starts
 
 
-@numba.njit(cache=True, inline="always")
-def _beyond_entry(x, n, i, j, beta2, d, counts, steps, starts, row_phase, column_phase):
-    """F(x, n) of :func:`fill_beyond`'s entry (i, j), n >= 1."""
-    side = 1 if x > 0 else 0
-    k, w0, w1, w2, w3, w4, w5 = _side_stencil(x, counts[n], steps[n])
-    t = _nodes_sum(d, starts[n] + k, w0, w1, w2, w3, w4, w5)
-    return t * row_phase[side, i] * column_phase[side, j] + _strip_average(x, n, beta2)
-
-
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def fill_beyond(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, mach,
                 d, counts, steps, starts, row_phase, column_phase, cover, out):  # fmt: skip
     """Add to ``out[i, j]`` (i in ``rows``) ``coeff[j]`` times the terms of :func:`fill`'s
     entry beyond ``cover`` (n > cover[0] or |X| > cover[1]) off the load strip (n >= 1),
-    from D (:func:`d_layout`'s flat nodes ``d``); arguments as :func:`fill`. Terms on the
-    load strip (n = 0) beyond ``cover`` are the caller's."""
+    from D (:func:`d_layout`'s flat nodes ``d``; no nodes for an n: none of its terms is
+    beyond ``cover``); arguments as :func:`fill`. Terms on the load strip (n = 0) beyond
+    ``cover`` are the caller's. A term is D's six-point stencil, times its row and column
+    phases, plus the steady closed form; the stencils and the steady parts of a block row
+    in loops of their own, as in :func:`fill`."""
     beta2 = 1.0 - mach * mach
     blocks = len(column_runs) - 1
+    widest = np.max(column_runs[1:] - column_runs[:-1])
     for task in numba.prange((len(row_runs) - 1) * blocks):
         a, b = task // blocks, task % blocks
-        for r, j in np.ndindex(row_runs[a + 1] - row_runs[a], column_runs[b + 1] - column_runs[b]):
-            i = rows[row_runs[a] + r]
-            j = column_runs[b] + j
-            x = (xd[i] - xl[j]) / lam
-            value = 0j
-            n = abs(sd[i] - sl[j])
-            if n > 0 and (n > cover[0] or abs(x) > cover[1]):
-                value = _beyond_entry(x, n, i, j, beta2, d, counts, steps, starts, row_phase,
-                                      column_phase)  # fmt: skip
-            if image_sign != 0.0:
-                n = sd[i] + sl[j] + 1
-                if n > cover[0] or abs(x) > cover[1]:
-                    value += image_sign * _beyond_entry(
-                        x, n, i, j, beta2, d, counts, steps, starts, row_phase, column_phase
-                    )  # fmt: skip
-            out[i, j] += coeff[j] * value
+        c0, c1 = column_runs[b], column_runs[b + 1]
+        xs, firsts = np.empty(widest), np.empty((2, widest), np.int64)
+        weights, steady = np.empty((2, 6, widest)), np.empty((2, widest))
+        s_row, s_column = sd[rows[row_runs[a]]], sl[c0]
+        offsets = (abs(s_row - s_column), s_row + s_column + 1)
+        signs = (1.0, image_sign)
+        # (No nodes for n: none of its terms is beyond the cover; n' only with an image.)
+        active = (
+            offsets[0] > 0 and counts[offsets[0]] > 0,
+            image_sign != 0.0 and counts[offsets[1]] > 0,
+        )
+        if not (active[0] or active[1]):
+            continue
+        for r in range(row_runs[a], row_runs[a + 1]):
+            i = rows[r]
+            for term in range(2):
+                n = offsets[term]
+                if active[term]:
+                    _row_stencils(xd[i], xl, c0, c1, lam, counts[n], steps[n], xs, firsts[term],
+                                  weights[term])  # fmt: skip
+                    for j in range(c1 - c0):
+                        steady[term, j] = _strip_average(xs[j], n, beta2)
+            for j in range(c1 - c0):
+                x = xs[j]
+                side = 1 if x > 0 else 0
+                value = 0j
+                for term in range(2):
+                    n = offsets[term]
+                    if active[term] and (n > cover[0] or abs(x) > cover[1]):
+                        w = weights[term, :, j]
+                        t = _nodes_sum(d, starts[n] + firsts[term, j], w[0], w[1], w[2], w[3],
+                                       w[4], w[5])  # fmt: skip
+                        value += signs[term] * (
+                            t * row_phase[side, i] * column_phase[side, c0 + j] + steady[term, j]
+                        )  # fmt: skip
+                out[i, c0 + j] += coeff[c0 + j] * value
 
 
 #: On the load strip (n = 0) the increment D is smooth in u = log |X| (the kernel's load
@@ -869,7 +902,7 @@ def fill_beyond(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, co
 D_LOG_STEP = 0.03
 
 
-@numba.njit(cache=True, parallel=True)
+@numba.njit(cache=True, error_model="numpy", parallel=True)
 def fill_load_strip(rows, row_runs, column_runs, xd, sd, xl, sl, lam, coeff, mach, d0, u_lo,
                     row_phase, column_phase, cover, out):  # fmt: skip
     """Add to ``out[i, j]`` the load-strip terms (n = 0) beyond ``cover`` from D on nodes

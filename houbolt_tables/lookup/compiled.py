@@ -707,6 +707,11 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
         weights = np.empty((2, 6, widest))
         n1 = abs(sd[rows[row_runs[a]]] - sl[column_runs[b]])
         n2 = sd[rows[row_runs[a]]] + sl[column_runs[b]] + 1
+        if steady:
+            _block_steady(row_runs[a], row_runs[a + 1], column_runs[b], column_runs[b + 1], n1,
+                          n2, rows, xd, xl, lam, image_sign, beta2, coeff, out, xs,
+                          weights[0])  # fmt: skip
+            continue
         if g.shape[1] > 0 and n1 > 0 and _block_by_g(
             row_runs[a], row_runs[a + 1], column_runs[b], column_runs[b + 1], n1, n2, rows, xd,
             xl, lam, image_sign, column_factor, kappa, mach, g, counts, row_phase, cover, out,
@@ -726,6 +731,33 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
                     wake_n, axes, orders, params, g, counts, row_phase, column_phase, cover, w,
                 )  # fmt: skip
             out[i, j] = coeff[j] * value
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _row_steady(xs, count, n, beta2, out):
+    """The steady closed form at ``xs[:count]`` on offset n into ``out`` (a loop that runs
+    four values at a time)."""
+    for j in range(count):
+        out[j] = _strip_average(xs[j], n, beta2)
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _block_steady(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, beta2, coeff, out, xs,
+                  parts):  # fmt: skip
+    """One block of :func:`fill` at kappa = 0: the steady closed form of both terms
+    (``xs`` and ``parts`` (6, c1 - c0): scratch)."""
+    for r in range(r0, r1):
+        i = rows[r]
+        for j in range(c1 - c0):
+            xs[j] = (xd[i] - xl[c0 + j]) / lam
+        _row_steady(xs, c1 - c0, n1, beta2, parts[0])
+        if image_sign != 0.0:
+            _row_steady(xs, c1 - c0, n2, beta2, parts[1])
+        for j in range(c1 - c0):
+            value = complex(parts[0, j])
+            if image_sign != 0.0:
+                value += image_sign * complex(parts[1, j])
+            out[i, c0 + j] = coeff[c0 + j] * value
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -878,8 +910,7 @@ def fill_beyond(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, co
                 if active[term]:
                     _row_stencils(xd[i], xl, c0, c1, lam, counts[n], steps[n], xs, firsts[term],
                                   weights[term])  # fmt: skip
-                    for j in range(c1 - c0):
-                        steady[term, j] = _strip_average(xs[j], n, beta2)
+                    _row_steady(xs, c1 - c0, n, beta2, steady[term])
             for j in range(c1 - c0):
                 x = xs[j]
                 side = 1 if x > 0 else 0

@@ -176,6 +176,24 @@ def _sqrt(typingctx, x):
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
+def _kappa_coordinate(kappa, kappa0, kappa1):
+    """tau = asinh(kappa / kappa0) + kappa / kappa1, as
+    :func:`houbolt_tables.lookup.strip.layout.kappa_coordinate`; asinh z as log(z +
+    sqrt(1 + z^2)) (z >= 0), within an ulp or two of tau, all that a stencil's coordinate
+    needs, at half the cost of libm's asinh."""
+    z = kappa / kappa0
+    return math.log(z + _sqrt(z * z + 1.0)) + kappa / kappa1
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
+def _mach_coordinate(mach):
+    """sigma = atanh(M), as :func:`houbolt_tables.lookup.strip.layout.mach_coordinate`, as
+    log((1 + M) / (1 - M)) / 2 (0 <= M < 1): within an ulp or two, for a stencil's
+    coordinate, at half the cost of libm's atanh."""
+    return 0.5 * math.log((1.0 + mach) / (1.0 - mach))
+
+
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _antiderivative(x, y, beta2):
     """As :func:`houbolt_tables.kernels.steady._antiderivative`."""
     r = _sqrt(x * x + beta2 * y * y)
@@ -303,12 +321,12 @@ def _points(first, last, x, n, kappa, mach, values, bridge, wake, axes, params, 
     for p in range(first, last):
         xp, ni, kp, mp = x[p], n[p], kappa[p], mach[p]
         beta2 = 1.0 - mp * mp
-        tau = math.asinh(kp / kappa0) + kp / kappa1
+        tau = _kappa_coordinate(kp, kappa0, kappa1)
         jt, wt[0], wt[1], wt[2], wt[3], wt[4], wt[5] = _stencil6(
             (tau - axes[1, 0]) * scale[1], size[1]
         )
         js, ws[0], ws[1], ws[2], ws[3], ws[4], ws[5] = _stencil6(
-            (math.atanh(mp) - axes[2, 0]) * scale[2], size[2]
+            (_mach_coordinate(mp) - axes[2, 0]) * scale[2], size[2]
         )
         for a in range(6):
             for b in range(6):
@@ -416,7 +434,7 @@ def table_order(x, n, kappa, mach, exact, axes, params, strips, parts):
         if exact[p]:
             keys[p] = buckets
             continue
-        tau = math.asinh(kappa[p] / kappa0) + kappa[p] / kappa1
+        tau = _kappa_coordinate(kappa[p], kappa0, kappa1)
         jt = min(max(int((tau - axes[1, 0]) / axes[1, 1]), 0), taus - 1)
         keys[p] = ((strips if x[p] > 0 else 0) + n[p]) * taus + jt
     bounds = np.linspace(0, len(x), parts + 1).astype(np.int64)

@@ -25,7 +25,8 @@ same on any machine:
   the assembly (targets: 1,000 and 200 times panelaero at 1,600 boxes, 6,400 swept
   boxes in 1 s);
 * sweep: Q of 10 modes at 20 k on 1,600 boxes, and per k the matrix, its LU
-  factorization and the solves (the lookups should cost less than the LU);
+  factorization and the solves (the lookups should cost less than the LU), also as the
+  sweep runs them: the fill into its one buffer and the LU in place;
 * non-planar: a wing with a T-tail, 1,600 boxes in three planes, against panelaero on
   the same boxes (target 20 times faster), and its half model;
 * build: ``TableSpec.ci()`` with 2 workers, and with ``--full`` the default
@@ -129,10 +130,18 @@ def _sweep(table) -> dict:
     total, _ = _timed(generalized_aero_forces, modes, table, mach=0.5, k=ks, ref_chord=chord)
     k = float(ks[10])
     call_seconds, matrix = _timed(normalwash_matrix, grid, table, mach=0.5, k=k, ref_chord=chord)
-    # What the sweep pays per k: the geometry and checks are the assembly's, done once.
+    # What the sweep pays per k: the geometry and checks are the assembly's, done once;
+    # then, as generalized_aero_forces does it, the matrix filled into one buffer and
+    # factorized in place (its transpose is in LAPACK's order). Best of three each.
     assembly = MatrixAssembly(grid, table, mach=0.5, k=ks, ref_chord=chord)
     matrix_seconds = min(_timed(assembly.matrix, 0.5, k)[0] for _ in range(2))
     lu_seconds, lu = _timed(lu_factor, matrix)
+    buffer = np.empty_like(matrix)
+    fill_seconds = min(_timed(assembly.fill, buffer, 0.5, k)[0] for _ in range(3))
+    in_place = []
+    for _ in range(3):
+        buffer[...] = matrix
+        in_place.append(_timed(lu_factor, buffer.T, overwrite_a=True, check_finite=False)[0])
     w = modes.downwash(k, chord)
     solve_seconds, _ = _timed(lu_solve, lu, w)
     # The p-k sweep's own cost (its eigenproblems): the whole sweep, forces included,
@@ -166,6 +175,9 @@ def _sweep(table) -> dict:
         "per_k_lu_seconds": lu_seconds,
         "per_k_solve_seconds": solve_seconds,
         "matrix_over_lu": matrix_seconds / lu_seconds,
+        "per_k_fill_seconds": fill_seconds,
+        "per_k_lu_in_place_seconds": min(in_place),
+        "fill_over_lu_in_place": fill_seconds / min(in_place),
     }
 
 

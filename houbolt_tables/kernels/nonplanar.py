@@ -54,6 +54,8 @@ LANDAHL_SIGN = -1.0
 NO_COVER = np.array([1.0, -1.0, 0.0])
 # Integrands below exp(-_CUT) of their scale are dropped (1e-17).
 _CUT = 40.0
+# Points per task of coplanar_points' parallel loop.
+_TASK = 64
 
 
 @numba.njit(cache=True, error_model="numpy", inline="always")
@@ -518,14 +520,17 @@ def coplanar_points(x, n, kappa, mach, out, span_nodes, span_weights, span_order
     box_x = np.zeros(1)
     box_coeff = np.full(1, 2.0 / (8.0 * math.pi))  # 2 * (eps / (8 pi)): F, not F / 2
     box_col = np.zeros(1, np.int64)
-    for p in numba.prange(x.size):
+    # Points in tasks of _TASK, each with its scratch: not an allocation per point.
+    for task in numba.prange((x.size + _TASK - 1) // _TASK):
         t_nodes = np.empty(32 * nodes.size)
         t_weights = np.empty(32 * nodes.size)
         row = np.zeros(1, np.complex128)
-        beta2 = 1.0 - mach[p] * mach[p]
-        add_strip(
-            row, x[p], float(n[p]), 0.0, 0.0, 1.0, 0, 1, 0.0, 0.0, 0.0, 1.0, box_x,
-            box_coeff, box_col, 0.5, kappa[p], mach[p], beta2, 1.0, NO_COVER,
-            span_nodes, span_weights, span_orders, nodes, weights, t_nodes, t_weights,
-        )  # fmt: skip
-        out[p] = row[0]
+        for p in range(task * _TASK, min((task + 1) * _TASK, x.size)):
+            row[0] = 0.0
+            beta2 = 1.0 - mach[p] * mach[p]
+            add_strip(
+                row, x[p], float(n[p]), 0.0, 0.0, 1.0, 0, 1, 0.0, 0.0, 0.0, 1.0, box_x,
+                box_coeff, box_col, 0.5, kappa[p], mach[p], beta2, 1.0, NO_COVER,
+                span_nodes, span_weights, span_orders, nodes, weights, t_nodes, t_weights,
+            )  # fmt: skip
+            out[p] = row[0]

@@ -763,7 +763,7 @@ def _row_steady(xs, count, n, beta2, out):
 def _block_steady(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, beta2, coeff, out, xs,
                   parts):  # fmt: skip
     """One block of :func:`fill` at kappa = 0: the steady closed form of both terms
-    (``xs`` and ``parts`` (6, c1 - c0): scratch)."""
+    (``xs`` (c1 - c0) and ``parts`` (2, c1 - c0) or larger: scratch)."""
     for r in range(r0, r1):
         i = rows[r]
         for j in range(c1 - c0):

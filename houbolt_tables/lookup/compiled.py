@@ -594,17 +594,20 @@ def _plane_value(x, n, kappa, mach, beta2, plane, bridge, wake_n, axes, orders, 
     """F at (x, n) from the table's plane at one (kappa, M) (``w``: stencil scratch)."""
     near = abs(x) < params[2] and n > 0
     if near:
-        first = _stencil(x, axes[4, 0], axes[4, 1], int(axes[4, 2]), orders[3], w)
+        coord, axis, order = x, 4, orders[3]
         row = bridge[n - 1]
-        order = orders[3]
     else:
-        first = _stencil(math.log(abs(x)), axes[0, 0], axes[0, 1], int(axes[0, 2]),
-                         orders[0], w)  # fmt: skip
+        coord, axis, order = math.log(abs(x)), 0, orders[0]
         row = plane[1 if x > 0 else 0, n]
-        order = orders[0]
-    t = 0.0j
-    for c in range(order):
-        t += row[first + c] * w[c]
+    start, step, size = axes[axis, 0], axes[axis, 1], int(axes[axis, 2])
+    if order == 6:  # the shipped tables': the stencil in scalars, the sum by vectors
+        first, w0, w1, w2, w3, w4, w5 = _stencil6((coord - start) / step, size)
+        t = _nodes_sum(row, first, w0, w1, w2, w3, w4, w5)
+    else:
+        first = _stencil(coord, start, step, size, order, w)
+        t = 0.0j
+        for c in range(order):
+            t += row[first + c] * w[c]
     c_n = 0.0 if near else wake_n[n]
     return _decode(t, x, n, kappa, mach, beta2, c_n, near, params[3], params[4])
 

@@ -90,7 +90,7 @@ def _side_stencil(x, count, step):
     return first + (count - 1 if downstream else 0), w0, w1, w2, w3, w4, w5
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _row_stencils(xi, xl, c0, c1, lam, count, step, xs, firsts, weights):
     """:func:`_side_stencil` at X = (``xi`` - xl[j]) / ``lam`` for the columns j = ``c0`` ..
     ``c1`` - 1 of one block row: X into ``xs``, the first nodes into ``firsts`` and the
@@ -754,7 +754,7 @@ def fill(rows, row_runs, column_runs, xd, sd, xl, sl, lam, image_sign, coeff, st
             out[i, j] = coeff[j] * value
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _row_steady(xs, count, n, beta2, out):
     """The steady closed form at ``xs[:count]`` on offset n into ``out`` (a loop that runs
     four values at a time)."""
@@ -762,7 +762,7 @@ def _row_steady(xs, count, n, beta2, out):
         out[j] = _strip_average(xs[j], n, beta2)
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _block_steady(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, beta2, coeff, out, xs,
                   parts):  # fmt: skip
     """One block of :func:`fill` at kappa = 0: the steady closed form of both terms
@@ -781,7 +781,7 @@ def _block_steady(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, beta2, 
             out[i, c0 + j] = coeff[c0 + j] * value
 
 
-@numba.njit(cache=True, error_model="numpy", inline="always")
+@numba.njit(cache=True, error_model="numpy")
 def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, column_factor, kappa,
                 mach, g, counts, row_phase, cover, out, xs, firsts, weights):  # fmt: skip
     """One block of :func:`fill` off the load strip (offsets ``n1`` and, for the image,

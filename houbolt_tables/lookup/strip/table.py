@@ -537,7 +537,6 @@ def _add_exact(
     the load strip (:func:`houbolt_tables.lookup.compiled.fill_beyond`) and of log |X| on it
     (:func:`houbolt_tables.lookup.compiled.fill_load_strip`), where the nodes are fewer
     than the entries; otherwise entry by entry (:func:`_add_by_kernel`)."""
-    from houbolt_tables.kernels.steady import steady_kbar
     from houbolt_tables.lookup import compiled
 
     xd, sd, xl, sl = boxes
@@ -552,8 +551,7 @@ def _add_exact(
     k = np.arange(len(n)) - starts[n]
     x = (k - counts[n] + 1) * steps[n]
     slopes, row_phase, column_phase = _phases(kappa, mach, xd, xl, strip_width)
-    d = strip_kernel(x, n, np.full(len(x), kappa), np.full(len(x), mach)) - steady_kbar(x, n, mach)
-    d *= np.exp(-1j * slopes[(x > 0).astype(int)] * x)
+    d = _increment(x, n, kappa, mach, slopes)
     compiled.fill_beyond(
         rows, _runs(sd[rows]), _runs(sl), xd, sd, xl, sl, float(strip_width),
         float(image_sign), coeff, float(mach), d, counts, steps, starts, row_phase,
@@ -568,9 +566,7 @@ def _add_exact(
             -3, math.ceil(np.log(x_hi / x_lo) / compiled.D_LOG_STEP) + 4
         )
         x = np.concatenate([-np.exp(u), np.exp(u)])
-        zero = np.zeros(len(x), np.int64)
-        d0 = strip_kernel(x, zero, np.full(len(x), kappa), np.full(len(x), mach))
-        d0 = (d0 - steady_kbar(x, zero, mach)) * np.exp(-1j * slopes[(x > 0).astype(int)] * x)
+        d0 = _increment(x, np.zeros(len(x), np.int64), kappa, mach, slopes)
         compiled.fill_load_strip(
             rows, _runs(sd[rows]), _runs(sl), xd, sd, xl, sl, float(strip_width), coeff,
             float(mach), d0.reshape(2, -1), float(u[0]), row_phase, column_phase, cover, out,
@@ -581,6 +577,15 @@ def _add_exact(
             senders = np.flatnonzero(sl == strip)
             _add_by_kernel(out, (xd, sd, xl, sl), own, 0.0, strip_width, coeff, kappa, mach,
                            cover, senders)  # fmt: skip
+
+
+def _increment(x, n, kappa, mach, slopes) -> NDArray[np.complex128]:
+    """The exact kernel's dephased increment D = (F - F_steady) exp(-i a X) at the nodes
+    (x, n), a the side's slope (``slopes`` from :func:`_phases`)."""
+    from houbolt_tables.kernels.steady import steady_kbar
+
+    f = strip_kernel(x, n, np.full(len(x), kappa), np.full(len(x), mach))
+    return (f - steady_kbar(x, n, mach)) * np.exp(-1j * slopes[(x > 0).astype(int)] * x)
 
 
 #: What one node of the exact increment costs against one entry of the exact kernel's

@@ -120,6 +120,41 @@ def test_an_op2_without_eigenvectors_gives_no_structure(tmp_path):
         assert str(info.value).startswith(message) and "\n" not in str(info.value)
 
 
+def test_an_op2_without_eigenvectors_leaves_the_decks_own_structure_to_solve():
+    # bah_plane.op2 (SOL 145) holds complex flutter results only: given with the deck, as a
+    # user runs `houbolt-tables flutter bah_plane.bdf --op2 bah_plane.op2`, the deck's own
+    # stick model gives the modes, the same as given no file at all.
+    alone = load_model(DATA / "bah_plane.bdf")
+    with_op2 = load_model(DATA / "bah_plane.bdf", op2=DATA / "bah_plane.op2")
+    assert with_op2.structure is not None and with_op2.unsolved is None
+    np.testing.assert_array_equal(with_op2.structure.stiffness, alone.structure.stiffness)
+    np.testing.assert_array_equal(with_op2.eigenvectors.shapes, alone.eigenvectors.shapes)
+
+
+def test_eigenvalues_alone_must_be_those_of_the_decks_structure():
+    own = load_model(DATA / "bah_plane.bdf").eigenvectors
+    lam = own.eigenvalues.copy()
+
+    def values_only(eigenvalues):
+        m = len(eigenvalues)
+        return NastranModes(np.zeros(0, int), np.zeros((m, 0, 6)), eigenvalues, source="x.op2")
+
+    # Nastran's eigenvalues of this model (its stick solved to 1e-9 of a hand beam) pass;
+    # 1 % apart still does (the solver's own difference from Nastran's is up to 0.21 %).
+    for scale in (1.0, 1.01):
+        model = load_model(DATA / "bah_plane.bdf", modes=values_only(lam * scale))
+        np.testing.assert_array_equal(model.eigenvectors.eigenvalues, own.eigenvalues)
+    other = lam.copy()
+    other[3] *= 1.05
+    with pytest.raises(NastranDeckError) as info:
+        load_model(DATA / "bah_plane.bdf", modes=values_only(other))
+    assert str(info.value) == (
+        f"x.op2: eigenvalue 4 is {other[3]:.6g} there and {lam[3]:.6g} in bah_plane.bdf's "
+        "own structure (more than 2% apart): the file comes from another model; give the "
+        "deck's own modes"
+    )
+
+
 def test_another_models_op2_is_refused_by_its_grid_positions():
     # pt145's GRID 1-11 share their IDs with the plate's op2 (issue 22): loaded as they
     # were, its flutter speed came out NaN. GRID 1 lies at the origin in both; GRID 2 at

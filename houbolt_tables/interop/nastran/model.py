@@ -690,15 +690,16 @@ class NastranModel:
             return self.error(f"{splines}, and {missing}")
         held = (f"{modes.count} real eigenvalues but no real eigenvectors" if modes.count
                 else "no real eigenvectors (nor real eigenvalues)")  # fmt: skip
-        missing = (f"{modes.origin} holds {held}: give the modes of a normal modes run with "
-                   "DISP = ALL (PARAM,POST,-2 for an op2), or its f06 or punch file")  # fmt: skip
+        own = f" and its own structure was not solved ({self.unsolved})" if self.unsolved else ""
+        missing = (f"{modes.origin} holds {held}{own}: give the modes of a normal modes run "
+                   "with DISP = ALL (PARAM,POST,-2 for an op2), or its f06 or punch file")  # fmt: skip
         if splines is not None:
             return self.error(f"{splines}, and {missing}")
         return NastranDeckError(
             modes.source or self.source,
-            f"holds {held}, so {self.source.name} has no structure to run: give the modes "
-            "of a normal modes run with DISP = ALL (PARAM,POST,-2 for an op2), or its f06 or "
-            "punch file",
+            f"holds {held}, so {self.source.name} has no structure to run{own}: give the "
+            "modes of a normal modes run with DISP = ALL (PARAM,POST,-2 for an op2), or its "
+            "f06 or punch file",
         )
 
     def unread_splines(self) -> str | None:
@@ -791,11 +792,13 @@ def load_model(
     Returns
     -------
     NastranModel
-        Given neither ``op2`` nor ``modes``, the deck's own structure solved
-        (:meth:`NastranModes.from_deck`: a stick model of the cards it reads); where it
-        cannot be (cards it does not read, no EIGRL), ``structure`` is None and
-        ``unsolved`` says why. ``structure`` is None too where the modes' file holds
-        eigenvalues but no eigenvectors, or where a spline's method is not implemented
+        Given neither ``op2`` nor ``modes``, or modes without eigenvectors (an op2 of
+        eigenvalues or of complex flutter results only), the deck's own structure solved
+        (:meth:`NastranModes.from_deck`: a stick model of the cards it reads; the file's
+        eigenvalues, where it holds some, must be the solved ones within
+        :data:`EIGENVALUE_MATCH`); where it cannot be (cards it does not read, no EIGRL),
+        ``structure`` is None and ``unsolved`` says why. ``structure`` is None too where a
+        spline's method is not implemented
         (SPLINE1/SPLINE4 METH = FPS, SPLINE5 METH = RIS: the boxes and matrices load, and
         ``flutter()``, ``qhh()`` and ``trim()`` name the spline).
 
@@ -821,8 +824,10 @@ def load_model(
         unsolved = None
         if op2 is not None or isinstance(modes, str | Path):
             modes = _read_modes(deck, Path(op2 if op2 is not None else modes))  # type: ignore[arg-type]
-        elif modes is None:
-            modes, unsolved = _own_modes(deck, bdf_path)
+        if modes is None or not modes.has_vectors:
+            # A file of eigenvalues (or of complex results only) gives no shapes: the
+            # deck's own structure gives them where the solver reads it.
+            modes, unsolved = _own_modes(deck, bdf_path, held=modes)
         model = _model(deck, modes, Path(bdf_path))
         return model if unsolved is None else replace(model, unsolved=unsolved)
     except NastranDeckError:
@@ -833,16 +838,45 @@ def load_model(
         raise deck.error(f"pyNastran: {pynastran_message(err)}") from None
 
 
-def _own_modes(deck: Deck, bdf_path: str | Path) -> tuple[NastranModes | None, str | None]:
+def _own_modes(
+    deck: Deck, bdf_path: str | Path, held: NastranModes | None = None
+) -> tuple[NastranModes | None, str | None]:
     """The deck's own stick model solved (as :meth:`NastranModes.from_deck`, on the deck
-    already read rather than parsing it again), or None and why not: a deck without a
-    structure the solver reads still loads, for its matrices."""
+    already read rather than parsing it again), or ``held`` (modes without eigenvectors,
+    or None) and why not: a deck without a structure the solver reads still loads, for
+    its matrices. Where ``held`` has eigenvalues, the solved ones must be them."""
     from houbolt_tables.interop.nastran.structure import solve_deck
 
     try:
-        return NastranModes(**solve_deck(deck), source=Path(bdf_path)), None
+        own = NastranModes(**solve_deck(deck), source=Path(bdf_path))
     except ValueError as err:  # NastranDeckError's message is without the file and line
-        return None, getattr(err, "message", str(err))
+        return held, getattr(err, "message", str(err))
+    if held is not None and held.count:
+        _solved_as_held(own, held)
+    return own, None
+
+
+#: How far the deck's solved eigenvalues may lie from those of a file given with it (the
+#: stick solver's own difference from Nastran's: 0.21 % on fmondsp's CBEAM model).
+EIGENVALUE_MATCH = 0.02
+
+
+def _solved_as_held(own: NastranModes, held: NastranModes) -> None:
+    """Refuse ``held``'s eigenvalues (omega^2) where the deck's own structure's lowest
+    ones differ from them by more than :data:`EIGENVALUE_MATCH` (rigid-body modes, below
+    1e-6 of the largest, compared as zero): the file is then another model's."""
+    count = min(own.count, held.count)
+    mine, theirs = np.sort(own.eigenvalues)[:count], np.sort(held.eigenvalues)[:count]
+    floor = 1e-6 * max(float(np.abs(theirs).max(initial=0.0)), 1.0)
+    differ = np.abs(mine - theirs) > EIGENVALUE_MATCH * np.maximum(np.abs(theirs), floor)
+    if np.any(differ):
+        j = int(np.argmax(differ))
+        raise NastranDeckError(
+            held.source or own.source,
+            f"eigenvalue {j + 1} is {theirs[j]:.6g} there and {mine[j]:.6g} in "
+            f"{own.origin}'s own structure (more than {EIGENVALUE_MATCH:.0%} apart): the "
+            "file comes from another model; give the deck's own modes",
+        )
 
 
 def _read_modes(deck: Deck, path: Path) -> NastranModes:

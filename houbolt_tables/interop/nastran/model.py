@@ -691,8 +691,10 @@ class NastranModel:
         held = (f"{modes.count} real eigenvalues but no real eigenvectors" if modes.count
                 else "no real eigenvectors (nor real eigenvalues)")  # fmt: skip
         own = f" and its own structure was not solved ({self.unsolved})" if self.unsolved else ""
-        missing = (f"{modes.origin} holds {held}{own}: give the modes of a normal modes run "
-                   "with DISP = ALL (PARAM,POST,-2 for an op2), or its f06 or punch file")  # fmt: skip
+        missing = (
+            f"{modes.origin} holds {held}{own}: give the modes of a normal modes run with "
+            "DISP = ALL (PARAM,POST,-2 for an op2), or its f06 or punch file"
+        )
         if splines is not None:
             return self.error(f"{splines}, and {missing}")
         return NastranDeckError(

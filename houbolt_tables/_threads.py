@@ -34,14 +34,24 @@ def _controller() -> Any:
     return ThreadpoolController()
 
 
+@lru_cache(maxsize=1)
+def _own_threads() -> int:
+    """The BLAS's own thread count, as the process started with it (read before any
+    limit of this module is applied: :func:`one_blas_thread` asks first)."""
+    counts = [lib["num_threads"] for lib in _controller().select(user_api="blas").info()]
+    return max(counts, default=1)
+
+
 @contextlib.contextmanager
 def blas_threads(unknowns: int) -> Iterator[None]:
     """One BLAS thread within the block for systems of fewer than
-    :data:`BLAS_THREADS_FROM` ``unknowns``; the BLAS's own setting otherwise."""
-    if unknowns >= BLAS_THREADS_FROM:
-        yield
-        return
-    with _controller().limit(limits=1, user_api="blas"):
+    :data:`BLAS_THREADS_FROM` ``unknowns``; the BLAS's own setting otherwise, also
+    within :func:`one_blas_thread` (a Krylov iteration's passes over a large matrix are
+    memory-bound and go faster on every core: 6,400 unknowns, 10 columns, 93 ms on two
+    threads against 126-132 ms on one, the idle machine)."""
+    own = _own_threads()  # before the first limit
+    limit = 1 if unknowns < BLAS_THREADS_FROM else own
+    with _controller().limit(limits=limit, user_api="blas"):
         yield
 
 
@@ -50,5 +60,6 @@ def one_blas_thread() -> Iterator[None]:
     """One BLAS thread within the block, whatever the size: for runs of many small or
     memory-bound calls (a Krylov iteration's thin QR, Gram-Schmidt products and passes over
     a matrix), each of which a second thread would make wait for its core."""
+    _own_threads()  # before the first limit
     with _controller().limit(limits=1, user_api="blas"):
         yield

@@ -117,6 +117,7 @@ def test_krylov_q_is_the_direct_q(table):
     krylov = ht.generalized_aero_forces(modes, table, solver="krylov", **kwargs)
     assert np.abs(krylov - direct).max() <= 1e-8 * np.abs(direct).max()
     assert np.array_equal(krylov[:, 2], krylov[:, 4])  # one solve for a repeated k
+    assert not np.imag(krylov[:, 1]).any()  # k = 0: a real system, solved as one
     # Below KRYLOV_FROM unknowns "auto" is the direct path, to the bit.
     assert grid.size < sweep.KRYLOV_FROM
     assert np.array_equal(ht.generalized_aero_forces(modes, table, **kwargs), direct)

@@ -27,7 +27,8 @@ blocks gets a factorization of its own, which then serves the rest of its segmen
 that fails even so is solved by a double LU. The plan depends only on the k list, the
 Mach number and the grid, so a batch of whole segments (a Dask worker's share) gives the
 numbers of the whole list in one process, bit for bit. k = 0, whose matrix and
-right-hand sides are real, is solved by a real LU (a quarter of the complex one).
+right-hand sides are real, is solved by a real single-precision LU refined in double
+precision (a real double LU on the direct path: a quarter of the complex one).
 
 Below :data:`KRYLOV_FROM` unknowns the LU is cheap next to the iterations' passes over
 the matrix and their Python overhead, and each k is factorized in double precision as
@@ -36,6 +37,7 @@ before (docs/theory.md §15 gives the measurements).
 
 from __future__ import annotations
 
+import contextlib
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Literal
@@ -43,7 +45,7 @@ from typing import TYPE_CHECKING, Literal
 import numpy as np
 from numpy.typing import NDArray
 
-from houbolt_tables._threads import one_blas_thread
+from houbolt_tables._threads import blas_threads, one_blas_thread
 
 if TYPE_CHECKING:
     from houbolt_tables.aero.normalwash import MatrixAssembly
@@ -52,6 +54,7 @@ if TYPE_CHECKING:
 __all__ = [
     "KRYLOV_FROM",
     "MAX_BLOCKS",
+    "PASS_THREADS_FROM",
     "SEGMENT_PHASE",
     "SOLVERS",
     "TOLERANCE",
@@ -63,6 +66,7 @@ __all__ = [
     "matrices_held",
     "segments",
     "solve_sweep",
+    "threads",
     "uses_krylov",
 ]
 
@@ -76,6 +80,9 @@ TOLERANCE = 1e-9
 MAX_BLOCKS = 24
 #: The ways of solving a sweep: by the size (``auto``), a double LU per k, or Krylov.
 SOLVERS = ("auto", "direct", "krylov")
+#: Unknowns from which the Krylov iterations' passes over the matrix run on the BLAS's
+#: own threads (:func:`threads`).
+PASS_THREADS_FROM = 3000
 
 Solver = Literal["auto", "direct", "krylov"]
 RightHandSides = Callable[[float], NDArray[np.complex128]]
@@ -141,6 +148,19 @@ def uses_krylov(size: int, solver: Solver) -> bool:
     """Whether a sweep of ``size`` unknowns is solved by Krylov iterations."""
     check_solver(solver)
     return solver == "krylov" or (solver == "auto" and size >= KRYLOV_FROM)
+
+
+def threads(size: int, solver: Solver) -> contextlib.AbstractContextManager:
+    """The BLAS threads to run a sweep of ``size`` unknowns under, its callers' work on
+    each solution included: on the direct path
+    :func:`houbolt_tables._threads.blas_threads`; on the Krylov path one thread, but for
+    the factorizations and, from :data:`PASS_THREADS_FROM` unknowns, the passes over the
+    matrix. A BLAS thread left spinning after a call on two slows the next matrix fill
+    (the package's own threads) for its spin's length: on the bench's 1,600 boxes the
+    fills took 70-116 ms inside the sweep against 34 ms alone, 38-65 ms with the BLAS
+    on one thread throughout; a pass over 1,600 unknowns gains 3 ms on two threads, one
+    over 6,400 gains 50 ms (93 against 126-132 ms, 10 columns), more than its fill loses."""
+    return one_blas_thread() if uses_krylov(size, solver) else blas_threads(size)
 
 
 def matrices_held(size: int, columns: int, solver: Solver) -> float:
@@ -209,7 +229,8 @@ def block_gmres(
     precondition : callable
         ``V -> M^-1 V`` with M close to A.
     rhs : ndarray (N, m)
-        The right-hand sides, all solved at once (each block step is one pass over A).
+        The right-hand sides, all solved at once (each block step is one pass over A);
+        complex, or real (float64) where A and the preconditioner are real too.
     guess : ndarray (N, m), optional
         A starting solution; dropped if its residual is larger than ``rhs`` itself.
     tol : float
@@ -249,11 +270,12 @@ def block_gmres(
     u, s, vh = svd(residual, full_matrices=False)
     r = max(1, int(np.sum(s > 1e-14 * s[0])))
     n, m = rhs.shape
-    basis = np.empty((n, (max_blocks + 1) * r), dtype=complex)
-    directions = np.empty((n, max_blocks * r), dtype=complex)
-    hessenberg = np.zeros(((max_blocks + 1) * r, max_blocks * r), dtype=complex)
+    kind = rhs.dtype  # complex, or real for a real system (k = 0)
+    basis = np.empty((n, (max_blocks + 1) * r), dtype=kind)
+    directions = np.empty((n, max_blocks * r), dtype=kind)
+    hessenberg = np.zeros(((max_blocks + 1) * r, max_blocks * r), dtype=kind)
     basis[:, :r] = u[:, :r]
-    start = np.zeros(((max_blocks + 1) * r, m), dtype=complex)
+    start = np.zeros(((max_blocks + 1) * r, m), dtype=kind)
     start[:r] = s[:r, None] * vh[:r]
     converged, blocks = False, 0
     for j in range(max_blocks):
@@ -327,7 +349,8 @@ def solve_sweep(
     for unit in units:
         if values[unit[0]] == 0.0:  # its own real system
             fill(matrix, 0.0)
-            yield np.flatnonzero(where == unit[0]), _steady_solve(matrix, rhs(0.0))
+            steady = _steady_iterate if krylov else _steady_solve
+            yield np.flatnonzero(where == unit[0]), steady(matrix, rhs(0.0))
             continue
         run = _Run(fill, matrix, rhs) if krylov else None
         for i in unit:
@@ -383,7 +406,8 @@ class _Run:
         from scipy.linalg import lu_factor
 
         single = self._matrix.T.astype(np.complex64)  # Fortran order, as LAPACK wants
-        return lu_factor(single, overwrite_a=True, check_finite=False)
+        with blas_threads(len(single)):
+            return lu_factor(single, overwrite_a=True, check_finite=False)
 
     def _iterate(
         self, lu: tuple, rhs: NDArray, guess: NDArray | None
@@ -395,13 +419,13 @@ class _Run:
         def precondition(v: NDArray) -> NDArray:
             return lu_solve(lu, v.astype(np.complex64), trans=1, check_finite=False)
 
-        # On one BLAS thread: the iteration's calls are small or memory-bound, and each
-        # would wait for a second thread's core (measured on 2 busy cores, 1,600 boxes,
-        # 20 k: the sweep's iterations 1.9 s on one thread against 9.9 s on two).
+        # On one BLAS thread but for the passes over a large matrix (:func:`threads`): the
+        # iteration's other calls are small, and each would wait for a second thread's
+        # core (measured on 2 busy cores, 1,600 boxes, 20 k: the iterations 1.9 s on one
+        # thread against 9.9 s on two; the triangular solves 4.0-5.2 ms on one, 7.2-12 ms
+        # on two, idle).
         with one_blas_thread():
-            x, _, ok = block_gmres(
-                lambda v: matrix @ v, precondition, rhs, guess, max_blocks=MAX_BLOCKS
-            )
+            x, _, ok = block_gmres(_pass(matrix), precondition, rhs, guess, max_blocks=MAX_BLOCKS)
         return x, ok
 
     def _direct(self, rhs: NDArray) -> NDArray[np.complex128]:
@@ -428,6 +452,46 @@ def _extrapolate(known: list[tuple[float, NDArray]], k: float) -> NDArray[np.com
                 weight *= (k - kj) / (ki - kj)
         out += weight * xi
     return out
+
+
+def _pass(matrix: NDArray) -> Callable[[NDArray], NDArray]:
+    """``V -> matrix @ V``, on the BLAS's own threads from :data:`PASS_THREADS_FROM`
+    unknowns (:func:`threads`)."""
+    if len(matrix) < PASS_THREADS_FROM:
+        return lambda v: matrix @ v
+
+    def product(v: NDArray) -> NDArray:
+        with blas_threads(len(matrix)):
+            return matrix @ v
+
+    return product
+
+
+def _steady_iterate(matrix: NDArray[np.complex128], rhs: NDArray) -> NDArray[np.complex128]:
+    """The k = 0 system on the Krylov path: where it is real, a single-precision real LU
+    refined by block GMRES in double precision (half the time of the double LU, which is
+    a tenth of a 6,400-box sweep); else, or where that does not converge, as
+    :func:`_steady_solve`. (The segments' complex factorizations do not serve k = 0: from
+    the middle of [0.03, 0.6] its iteration took over 24 blocks on the bench's wing.)"""
+    from scipy.linalg import lu_factor, lu_solve
+
+    if np.imag(matrix).any() or np.imag(rhs).any():
+        return _solve_in_place(matrix, rhs)
+    # The factorization of A^T (Fortran order, as LAPACK wants, is the C-ordered A's);
+    # the passes over the complex matrix itself (a real copy costs more than they do).
+    single = matrix.real.astype(np.float32)
+    with blas_threads(len(single)):
+        lu = lu_factor(single.T, overwrite_a=True, check_finite=False)
+    product = _pass(matrix)
+
+    def precondition(v: NDArray) -> NDArray:
+        return lu_solve(lu, v.astype(np.float32), trans=1, check_finite=False)
+
+    with one_blas_thread():
+        x, _, ok = block_gmres(
+            lambda v: product(v).real, precondition, np.real(rhs), None, max_blocks=MAX_BLOCKS
+        )
+    return x.astype(complex) if ok else _steady_solve(matrix, rhs)
 
 
 def _steady_solve(matrix: NDArray[np.complex128], rhs: NDArray) -> NDArray[np.complex128]:

@@ -26,7 +26,6 @@ from numpy.typing import NDArray
 
 from houbolt_tables import _validate
 from houbolt_tables._memory import check_matrices
-from houbolt_tables._threads import blas_threads
 from houbolt_tables.aero import sweep
 from houbolt_tables.aero.lattices import check_unloaded
 from houbolt_tables.aero.modes import Modes
@@ -128,7 +127,7 @@ def _forces(
     grid = modes.grid
     held = sweep.matrices_held(grid.size, modes.count, solver)
     check_matrices(held, grid.size, "generalized_aero_forces", grid)
-    with blas_threads(grid.size):
+    with sweep.threads(grid.size, solver):
         for a, m in enumerate(machs):
             solutions = sweep.solve_sweep(
                 assembly, float(m), ks, lambda kk: modes.downwash(kk, ref_chord), solver=solver

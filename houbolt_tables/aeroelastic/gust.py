@@ -127,7 +127,7 @@ def gust_forces(
     x_ref = _finite("x_ref", x_ref)
     out = np.empty((len(ks), modes.count), dtype=complex)
     assembly = MatrixAssembly(grid, table, mach=mach, k=ks, ref_chord=ref_chord)
-    with blas_threads(grid.size):
+    with sweep.threads(grid.size, "auto"):
         columns = sweep.solve_sweep(
             assembly, mach, ks, lambda kk: gust_column(grid, kk, ref_chord, x_ref)[:, None]
         )

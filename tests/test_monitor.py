@@ -195,6 +195,32 @@ def test_other_monitor_kinds_are_skipped_in_one_line_and_printing(trimmed):
     assert not result.monitor_loads["ALL"].point.points.flags.writeable
 
 
+def test_the_cli_writes_the_monitor_loads_with_out(trimmed, tmp_path, monkeypatch, capsys):
+    from houbolt_tables.cli import main
+    from houbolt_tables.interop.nastran import trim as deck_trim
+
+    model, results, _ = trimmed
+    real = deck_trim.subsonic_trim
+
+    def stub(m, sub, table=None):  # the refusals are the real ones; the trims computed
+        real(m, sub)
+        return results[sub]
+
+    monkeypatch.setattr(deck_trim, "run_trim", stub)
+    assert main(["trim", str(model.source), "--subcase", "1", "--out", str(tmp_path)]) == 0
+    capsys.readouterr()
+    rows = [r.split(",") for r in (tmp_path / "trim_1_monitor.csv").read_text().splitlines()]
+    assert rows[0] == ["name", "kind", "component", "class", "rigid_or_elastic", "cx", "cy",
+                       "cz", "cmx", "cmy", "cmz"]  # fmt: skip
+    by = {(r[0], r[4]): r for r in rows[1:]}
+    assert len(by) == 2 * len(results[1].monitor_loads)
+    # All boxes carry the 8000 lb (the weights, as above); CZCMY reports CZ and CMY only.
+    assert abs(float(by["ALL", "elastic"][7]) - W) <= 1e-8 * W
+    assert by["ALL", "elastic"][1:4] == ["aerodynamic", "ALLBOX", "GENERAL"]
+    assert by["GRIDS", "rigid"][1] == "structural"
+    assert [c == "" for c in by["CZCMY", "rigid"][5:]] == [True, True, False, True, False, True]
+
+
 @pytest.mark.parametrize(
     ("cards", "match"),
     [

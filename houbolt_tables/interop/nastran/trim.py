@@ -529,7 +529,8 @@ def trim_command(argv: Sequence[str] | None = None) -> int:
     """``houbolt-tables trim DECK [--op2 F | --modes F | --solve] [--subcase N] [--out
     DIR]``: prints each subcase's AEROSTATIC DATA RECAP, TRIM VARIABLE and derivative
     tables (:meth:`TrimResult.recap`) and, with ``--out``, writes them to
-    ``trim_<SUBCASE>.txt`` and the box forces to ``trim_<SUBCASE>_forces.csv``.
+    ``trim_<SUBCASE>.txt``, the box forces to ``trim_<SUBCASE>_forces.csv`` and, where the
+    deck has MONPNT1 cards, their loads to ``trim_<SUBCASE>_monitor.csv``.
 
     Without ``--op2`` or ``--modes`` the modes are those of the deck's own stick model,
     all of them (``NastranModes.from_deck``).
@@ -559,6 +560,8 @@ def trim_command(argv: Sequence[str] | None = None) -> int:
         if args.out is not None:
             (args.out / f"trim_{subcase}.txt").write_text(text)
             _write_forces(model, result, args.out / f"trim_{subcase}_forces.csv")
+            if result.monitor_loads:
+                _write_monitor(result, args.out / f"trim_{subcase}_monitor.csv")
     return 0
 
 
@@ -568,6 +571,21 @@ def _subsonic(model: NastranModel, subcase: int) -> bool:
     except NastranDeckError:
         return False
     return True
+
+
+def _write_monitor(result: TrimResult, path: Path) -> None:
+    """Each monitor point's loads, a row per point and kind (rigid, elastic), the
+    components it reports (as its printed table), dimensional."""
+    lines = ["name,kind,component,class,rigid_or_elastic,cx,cy,cz,cmx,cmy,cmz"]
+    for name, loads in result.monitor_loads.items():
+        for which, values in (("rigid", loads.rigid), ("elastic", loads.elastic)):
+            cells = [f"{values[c]:.9e}" if c in values else "" for c in _MONITOR_COLUMNS]
+            lines.append(f"{name},{loads.point.kind},{loads.point.component},GENERAL,{which},"
+                         + ",".join(cells))  # fmt: skip
+    path.write_text("\n".join(lines) + "\n")
+
+
+_MONITOR_COLUMNS = ("CX", "CY", "CZ", "CMX", "CMY", "CMZ")
 
 
 def _write_forces(model: NastranModel, result: TrimResult, path: Path) -> None:

@@ -1263,3 +1263,16 @@ def test_sdamp_without_its_table_and_two_sdamps_are_refused(tmp_path):
     with pytest.raises(NastranDeckError, match=r"two\.bdf: case control selects SDAMP \[5, "
                        r"6\]: the reader applies one TABDMP1"):  # fmt: skip
         load_model(path)
+
+
+def test_a_supersonic_mkaero_is_left_out_with_a_warning_at_the_callers_line(tmp_path):
+    path = _deck(tmp_path / "mixed.bdf", RECTANGLE,
+                 extra=lambda bdf: bdf.add_mkaero1([1.2], [0.1, 0.3]))  # fmt: skip
+    model = load_model(path, modes=_rigid(GRIDS))
+    for run in (model.normalwash, model.qhh):
+        with pytest.warns(RuntimeWarning, match=r"^mixed\.bdf: MKAERO M = \[1\.2\] left out"):
+            out = run()
+        assert list(np.unique(out.machs)) == [0.5]
+    with pytest.warns(RuntimeWarning) as record:
+        model.normalwash()
+    assert record[0].filename == __file__  # the user's line, not the package's

@@ -723,7 +723,7 @@ def _mkaero_pairs(model: NastranModel, table: KernelTable) -> list[tuple[float, 
             f"{model.source.name}: MKAERO M = {machs[machs >= 1.0].tolist()} left out: "
             "Scheme I is subsonic (M < 1)",
             RuntimeWarning,
-            stacklevel=3,
+            stacklevel=4,  # the caller of model.qhh() or model.normalwash()
         )
     for mach in machs[machs < 1.0]:
         k = _reachable(model, _mkaero_ks(model, mach), table, "MKAERO")

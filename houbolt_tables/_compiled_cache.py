@@ -17,18 +17,18 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from houbolt_tables import _data
+
 __all__ = ["announce_compile", "configure", "folder", "without_notice"]
 
 #: What has been announced in this process (one notice at most).
 _ANNOUNCED: set[str] = set()
 
-_PACKAGE = Path(__file__).resolve().parent
-
 
 def folder() -> Path | None:
     """The folder for numba's cache, or None to leave numba's own choice (a checkout, or
     ``NUMBA_CACHE_DIR`` given)."""
-    if os.environ.get("NUMBA_CACHE_DIR") or (_PACKAGE.parent / "pyproject.toml").is_file():
+    if os.environ.get("NUMBA_CACHE_DIR") or _data.checkout() is not None:
         return None
     base = os.environ.get("HOUBOLT_TABLES_CACHE")
     if base is None:

@@ -12,7 +12,8 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-from pathlib import Path
+
+from houbolt_tables import _data
 
 __all__ = ["main"]
 
@@ -98,16 +99,8 @@ def _cmd_warm(args: argparse.Namespace) -> int:
     return 0
 
 
-def docs_folder() -> Path:
-    """The documentation's pages: ``docs/`` beside the sources in a checkout, the copy an
-    installed wheel carries (``houbolt_tables/_docs``) otherwise."""
-    package = Path(__file__).resolve().parent
-    checkout = package.parent / "docs"
-    return checkout if (package.parent / "pyproject.toml").is_file() else package / "_docs"
-
-
 def _cmd_docs(args: argparse.Namespace) -> int:
-    folder = docs_folder()
+    folder = _data.folder("docs")
     if args.page is None:
         print(folder)
         return 0

@@ -14,7 +14,7 @@ REPO = Path(__file__).resolve().parent.parent
 LAYERS = ("kernels", "lookup", "surfaces", "aero", "aeroelastic", "interop", "cli")
 #: Modules of the package's top level that every layer may use (no imports of their own
 #: from the layers): version, input checks, memory and thread helpers.
-SHARED = {"_version", "_validate", "_memory", "_threads"}
+SHARED = {"_version", "_validate", "_memory", "_threads", "_parallel", "_compiled_cache", "_data"}
 
 
 def _module(path: Path) -> str:

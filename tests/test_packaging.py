@@ -151,11 +151,11 @@ def test_import_loads_no_compiler(repo_env):
 
 
 def test_a_checkout_keeps_numbas_cache_beside_its_sources(monkeypatch, tmp_path):
-    from houbolt_tables import _compiled_cache
+    from houbolt_tables import _compiled_cache, _data
 
     monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
     assert _compiled_cache.folder() is None  # this checkout: numba's own __pycache__
-    monkeypatch.setattr(_compiled_cache, "_PACKAGE", tmp_path / "site-packages" / "pkg")
+    monkeypatch.setattr(_data, "PACKAGE", tmp_path / "site-packages" / "pkg")
     monkeypatch.setenv("HOUBOLT_TABLES_CACHE", str(tmp_path / "cache"))
     assert _compiled_cache.folder() == tmp_path / "cache" / "numba"
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "mine"))

@@ -10,9 +10,9 @@ airfoil=...)`` a table of one's own with the 2-D table one names (or none).
 
 from __future__ import annotations
 
-from importlib import resources
 from pathlib import Path
 
+from houbolt_tables import _data
 from houbolt_tables.lookup import container, integrity
 from houbolt_tables.lookup.airfoil import layout as airfoil_layout
 from houbolt_tables.lookup.airfoil.table import AirfoilKernelTable
@@ -37,31 +37,22 @@ class TableNotFoundError(FileNotFoundError):
     """No table file where one was asked for or expected."""
 
 
-def shipped_directories() -> list[Path]:
-    """Where the shipped tables live: inside an installed wheel, or the ``tables/``
-    folder of a source checkout."""
-    return [
-        Path(str(resources.files("houbolt_tables") / "_tables")),
-        Path(__file__).resolve().parents[2] / "tables",
-    ]
-
-
 def shipped_path(name: str) -> Path:
-    """Path of the shipped table file ``name``.
+    """Path of the shipped table file ``name``: in the wheel's ``houbolt_tables/_tables``,
+    or the ``tables/`` folder of a source checkout (:func:`houbolt_tables._data.folder`).
 
     Raises
     ------
     TableNotFoundError
-        If neither an installed package nor the source checkout has it.
+        If it is not there.
     """
-    for folder in shipped_directories():
-        if (folder / name).is_file():
-            return folder / name
-    searched = ", ".join(str(p) for p in shipped_directories())
-    raise TableNotFoundError(
-        f"the shipped table {name} is not installed (searched {searched}); "
-        "build it with `make tables` or pass a path"
-    )
+    path = _data.folder("tables") / name
+    if not path.is_file():
+        raise TableNotFoundError(
+            f"the shipped table {name} is not in {path.parent}; build it with `make tables` "
+            "or pass a path"
+        )
+    return path
 
 
 def load_table(

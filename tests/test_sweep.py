@@ -160,3 +160,17 @@ def test_an_unknown_solver_is_refused(table):
     _, modes = _wing(4, 4)
     with pytest.raises(ValueError, match=r"solver must be one of \('auto', 'direct', 'krylov'\)"):
         ht.generalized_aero_forces(modes, table, mach=0.5, k=0.2, ref_chord=1.0, solver="gmres")
+
+
+def test_the_next_matrix_filled_meanwhile_is_the_same_and_a_fill_error_reaches_the_caller():
+    def fill(out, k):
+        if k > 2.5:
+            raise ValueError(f"k = {k}: no such matrix")
+        out[...] = k * np.arange(9.0).reshape(3, 3) + 1j
+
+    ks = [0.5, 1.0, 2.0, 0.0]
+    alone = [m.copy() for m in sweep._matrices(fill, 3, ks, ahead=False)]
+    ahead = [m.copy() for m in sweep._matrices(fill, 3, ks, ahead=True)]
+    assert all(np.array_equal(a, b) for a, b in zip(alone, ahead, strict=True))
+    with pytest.raises(ValueError, match=r"^k = 3\.0: no such matrix$"):
+        list(sweep._matrices(fill, 3, [1.0, 3.0], ahead=True))

@@ -165,12 +165,13 @@ def threads(size: int, solver: Solver) -> contextlib.AbstractContextManager:
 
 def matrices_held(size: int, columns: int, solver: Solver) -> float:
     """Complex128 matrices' worth of memory a sweep of ``columns`` right-hand sides holds:
-    its one matrix, and with Krylov two single-precision factorizations (the reference's
-    and, after a refactorization, its side's) and the blocks of Krylov vectors (two sets of
-    up to MAX_BLOCKS + 1 blocks of ``columns``)."""
+    its one matrix, and with Krylov a second (the next k's, filled meanwhile), two
+    single-precision factorizations (the reference's and, after a refactorization, its
+    side's) and the blocks of Krylov vectors (two sets of up to MAX_BLOCKS + 1 blocks of
+    ``columns``)."""
     if not uses_krylov(size, solver):
         return 1.0
-    return 2.0 + 2.0 * (MAX_BLOCKS + 1) * columns / size
+    return 3.0 + 2.0 * (MAX_BLOCKS + 1) * columns / size
 
 
 def _plan(
@@ -345,22 +346,45 @@ def solve_sweep(
     values, where, units = _plan(
         assembly.grid, ks, ref_chord=assembly.ref_chord, mach=mach, krylov=krylov
     )
-    matrix = np.empty((size, size), dtype=complex)
+    order = [float(values[i]) for unit in units for i in unit]
+    matrices = _matrices(fill, size, order, ahead=krylov)
     for unit in units:
         if values[unit[0]] == 0.0:  # its own real system
-            fill(matrix, 0.0)
             steady = _steady_iterate if krylov else _steady_solve
-            yield np.flatnonzero(where == unit[0]), steady(matrix, rhs(0.0))
+            yield np.flatnonzero(where == unit[0]), steady(next(matrices), rhs(0.0))
             continue
-        run = _Run(fill, matrix, rhs) if krylov else None
+        run = _Run(rhs) if krylov else None
         for i in unit:
-            kk = float(values[i])
-            if run is not None:
-                x = run.solve(kk)
-            else:
-                fill(matrix, kk)
-                x = _solve_in_place(matrix, rhs(kk))
+            kk, matrix = float(values[i]), next(matrices)
+            x = run.solve(kk, matrix) if run is not None else _solve_in_place(matrix, rhs(kk))
             yield np.flatnonzero(where == i), x
+
+
+def _matrices(
+    fill: Callable[[NDArray, float], None], size: int, ks: list[float], *, ahead: bool
+) -> Iterator[NDArray[np.complex128]]:
+    """The matrix of each k of ``ks`` in turn, filled; ``ahead``, the next one's is filled
+    (into a second buffer, on a thread of its own) while the caller solves the current one.
+
+    A Krylov iteration runs on one BLAS thread and the fill on the package's threads, so
+    the two share the cores instead of taking turns (each k's fill had come between its
+    iterations). The caller must be done with a matrix when it asks for the next."""
+    if not ahead or len(ks) < 2:
+        matrix = np.empty((size, size), dtype=complex)
+        for k in ks:
+            fill(matrix, k)
+            yield matrix
+        return
+    from concurrent.futures import ThreadPoolExecutor
+
+    buffers = [np.empty((size, size), dtype=complex) for _ in range(2)]
+    with ThreadPoolExecutor(max_workers=1, thread_name_prefix="houbolt-tables-fill") as pool:
+        job = pool.submit(fill, buffers[0], ks[0])
+        for n in range(len(ks)):
+            job.result()
+            if n + 1 < len(ks):
+                job = pool.submit(fill, buffers[(n + 1) % 2], ks[n + 1])
+            yield buffers[n % 2]
 
 
 class _Run:
@@ -368,16 +392,18 @@ class _Run:
     solution, and along the side being solved, the factorization serving it and the
     solutions found so far (for the next k's starting guess)."""
 
-    def __init__(self, fill, matrix: NDArray[np.complex128], rhs: RightHandSides) -> None:
-        self._fill, self._matrix, self._rhs = fill, matrix, rhs
+    def __init__(self, rhs: RightHandSides) -> None:
+        self._rhs = rhs
+        self._matrix: NDArray[np.complex128] = np.empty((0, 0), dtype=complex)
         self._origin: tuple[float, tuple | None, NDArray] | None = None
         self._side = 0
         self._lu: tuple | None = None
         self._known: list[tuple[float, NDArray]] = []
 
-    def solve(self, k: float) -> NDArray[np.complex128]:
+    def solve(self, k: float, matrix: NDArray[np.complex128]) -> NDArray[np.complex128]:
+        """The solution at k, whose matrix ``matrix`` is (lost if a double LU solves it)."""
         rhs = self._rhs(k)
-        self._fill(self._matrix, k)
+        self._matrix = matrix
         if self._origin is None:
             lu = self._factorize()
             x, ok = self._iterate(lu, rhs, None)

@@ -381,10 +381,7 @@ def _block_by_g(r0, r1, c0, c1, n1, n2, rows, xd, xl, lam, image_sign, column_fa
     return True
 
 
-# Called, not inlined: inlined, its branches made _fill_blocks the longest compile of a
-# fresh install (4.0 s of the README example's 10.6 s; called, 0.9 s and its own 1.7 s),
-# and the matrices are the same to the bit, the fills no slower (measured alternating).
-@numba.njit(cache=True, error_model="numpy")
+@numba.njit(cache=True, error_model="numpy", inline="always")
 def _entry(x, n, i, j, steady, kappa, mach, beta2, plane, bridge, wake_n, axes, orders,
            params, g, counts, row_phase, column_phase, cover, w):  # fmt: skip
     """F(x, n) of :func:`fill`'s entry (i, j): the steady closed form, G's stencil or the

@@ -15,8 +15,10 @@ package at once (a Dask worker's threads), a block that restored on leaving what
 found could restore another thread's one-thread limit, for good (the test suite's
 in-process cluster left the BLAS on one thread for the tests after it). So each thread keeps
 the counts its own blocks asked for, and a block restores on leaving what its thread's
-enclosing block asked, or the BLAS's own count outside any: the process ends up where it
-began, whatever the order the threads leave in.
+enclosing block asked, or, outside any, the count the BLAS had before the process's first
+open block (a caller's own threadpoolctl limit around the call included): the process ends
+up where it began, whatever the order the threads leave in. While several threads' blocks
+are open, the last to set a count has it, which costs speed, never a result.
 """
 
 from __future__ import annotations
@@ -43,14 +45,6 @@ def _controller() -> Any:
     return ThreadpoolController()
 
 
-@lru_cache(maxsize=1)
-def _own_threads() -> int:
-    """The BLAS's own thread count, as the process started with it (read before any
-    limit of this module is applied: :func:`one_blas_thread` asks first)."""
-    counts = [lib["num_threads"] for lib in _controller().select(user_api="blas").info()]
-    return max(counts, default=1)
-
-
 @contextlib.contextmanager
 def blas_threads(unknowns: int) -> Iterator[None]:
     """One BLAS thread within the block for systems of fewer than
@@ -58,8 +52,7 @@ def blas_threads(unknowns: int) -> Iterator[None]:
     within :func:`one_blas_thread` (a Krylov iteration's passes over a large matrix are
     memory-bound and go faster on every core: 6,400 unknowns, 10 columns, 93 ms on two
     threads against 126-132 ms on one, the idle machine)."""
-    own = _own_threads()  # before the first limit
-    with _limited(1 if unknowns < BLAS_THREADS_FROM else own):
+    with _limited(1 if unknowns < BLAS_THREADS_FROM else None):
         yield
 
 
@@ -74,18 +67,36 @@ def one_blas_thread() -> Iterator[None]:
 
 #: Per thread: the counts its open blocks asked for, innermost last.
 _ASKED = threading.local()
+#: The blocks open in the process, and the BLAS's count before the first of them opened.
+_OPEN = {"blocks": 0, "before": 1}
+_LOCK = threading.Lock()
 
 
 @contextlib.contextmanager
-def _limited(count: int) -> Iterator[None]:
-    """The BLAS on ``count`` threads within the block; on leaving, what this thread's
-    enclosing block asked, or the BLAS's own count (module docstring)."""
-    own = _own_threads()  # before the first limit
+def _limited(count: int | None) -> Iterator[None]:
+    """The BLAS on ``count`` threads within the block (None: the count it had before the
+    process's first open block); on leaving, what this thread's enclosing block asked, or
+    that count before the first (module docstring)."""
     asked = _ASKED.__dict__.setdefault("counts", [])
-    asked.append(count)
-    _controller().limit(limits=count, user_api="blas")  # applied as made; kept, not restored
+    with _LOCK:
+        if _OPEN["blocks"] == 0:
+            _OPEN["before"] = max(
+                (lib["num_threads"] for lib in _controller().select(user_api="blas").info()),
+                default=1,
+            )
+        _OPEN["blocks"] += 1
+        asked.append(count)
+        _apply(count)
     try:
         yield
     finally:
-        asked.pop()
-        _controller().limit(limits=asked[-1] if asked else own, user_api="blas")
+        with _LOCK:
+            asked.pop()
+            _OPEN["blocks"] -= 1
+            _apply(asked[-1] if asked else None)
+
+
+def _apply(count: int | None) -> None:
+    """Set the BLAS's threads (under :data:`_LOCK`); threadpoolctl applies a limit as it
+    makes it, and this one is never restored: :func:`_limited` sets the next."""
+    _controller().limit(limits=_OPEN["before"] if count is None else count, user_api="blas")

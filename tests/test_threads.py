@@ -12,9 +12,7 @@ def _blas_threads() -> set[int]:
 def test_small_systems_take_one_blas_thread():
     import scipy.linalg  # noqa: F401  (its BLAS loaded, as in the package's solves)
 
-    from houbolt_tables._threads import _own_threads
-
-    own = {_own_threads()}
+    own = _blas_threads()
     with blas_threads(BLAS_THREADS_FROM - 1):
         assert _blas_threads() == {1}
     assert _blas_threads() == own
@@ -25,10 +23,10 @@ def test_small_systems_take_one_blas_thread():
 def test_large_passes_take_the_blas_threads_back_within_one_thread():
     import scipy.linalg  # noqa: F401
 
-    from houbolt_tables._threads import _own_threads, one_blas_thread
+    from houbolt_tables._threads import one_blas_thread
     from houbolt_tables.aero import sweep
 
-    before = {_own_threads()}
+    before = _blas_threads()
     with one_blas_thread():
         assert _blas_threads() == {1}
         with blas_threads(BLAS_THREADS_FROM):  # a factorization or a large pass
@@ -51,9 +49,9 @@ def test_threads_leaving_in_any_order_leave_the_blas_as_it_was():
 
     import scipy.linalg  # noqa: F401
 
-    from houbolt_tables._threads import _own_threads, one_blas_thread
+    from houbolt_tables._threads import one_blas_thread
 
-    own = {_own_threads()}
+    own = _blas_threads()
     entered, second_in, first_out = (threading.Event() for _ in range(3))
 
     def first():
@@ -74,3 +72,15 @@ def test_threads_leaving_in_any_order_leave_the_blas_as_it_was():
     for t in threads:
         t.join(10)
     assert _blas_threads() == own
+
+
+def test_a_callers_own_limit_is_kept_around_the_packages_blocks():
+    import scipy.linalg  # noqa: F401
+    from threadpoolctl import threadpool_limits
+
+    before = _blas_threads()
+    with threadpool_limits(limits=1, user_api="blas"):
+        with blas_threads(BLAS_THREADS_FROM):  # "the BLAS's own setting": the caller's 1
+            assert _blas_threads() == {1}
+        assert _blas_threads() == {1}
+    assert _blas_threads() == before

@@ -131,6 +131,15 @@ def test_cli_solves_the_decks_structure(tmp_path, capsys):
     assert (out / "flutter_30.csv").is_file()
 
 
+def test_cli_flutter_writes_nothing_without_out(tmp_path, capsys, monkeypatch):
+    from houbolt_tables.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["flutter", str(DATA / "pt145.bdf")]) == 0
+    assert "Flutter: V = 6095.49" in capsys.readouterr().out
+    assert list(tmp_path.iterdir()) == []
+
+
 def test_structural_cards_pyNastran_cannot_read_are_not_dropped(tmp_path):
     conm2 = (_card("CONM2", 5, 1, 0, 2.0, 0.0, 0.0, 0.5), _card("", 0.0, 0.0, 0.3))
     path = _point_mass_deck(tmp_path / "bad.bdf", conm2)

@@ -810,20 +810,24 @@ def _warnings_as_lines() -> Iterator[None]:
 def flutter_command(argv: Sequence[str] | None = None) -> int:
     """``houbolt-tables flutter DECK.bdf [--op2 F | --modes F | --solve] [--case SID]
     [--out DIR]``:
-    prints each case's summary and writes ``flutter_<SID>.csv`` and ``flutter_<SID>.png``."""
+    prints each case's summary and, with ``--out``, writes ``flutter_<SID>.csv`` and
+    ``flutter_<SID>.png`` there (nothing is written without it)."""
     from houbolt_tables.interop.nastran.model import load_model
 
     parser = _parser("houbolt-tables flutter", "Run a Nastran deck's FLUTTER cases.")
     parser.add_argument("--case", type=int, help="the FLUTTER SID (default: every case)")
-    parser.add_argument("--out", type=Path, default=Path("."), help="directory for CSV and PNG")
+    parser.add_argument("--out", type=Path, help="directory for flutter_<SID>.csv and .png")
     args = parser.parse_args(argv)
     with _warnings_as_lines():
         model = load_model(args.deck, op2=args.op2, modes=_modes(args), regrid=args.regrid)
         results = model.flutter(args.case)
     results = results if isinstance(results, tuple) else (results,)
-    args.out.mkdir(parents=True, exist_ok=True)
+    if args.out is not None:
+        args.out.mkdir(parents=True, exist_ok=True)
     for result in results:
         print(result.summary())
+        if args.out is None:
+            continue
         result.to_csv(args.out / f"flutter_{result.case.sid}.csv")
         try:
             import matplotlib

@@ -120,28 +120,29 @@ def _offset(i, j, xd, sd, xl, sl, lam, image):
 
 
 # Serial: one pass over the pairs per assembly, not per (M, k), and a parallel loop's
-# compilation cost seconds of a fresh install's first matrix.
+# compilation cost seconds of a fresh install's first matrix. Scalars, not arrays reduced
+# by .max() and .min(), whose implementations (with np.zeros, np.full and np.take) took
+# 1.3 s of the README example's compile.
 @numba.njit(cache=True, error_model="numpy")
 def offset_extremes(rows, xd, sd, xl, sl, lam, image):
     """Over receiving boxes ``rows`` and all loaded boxes: the largest n, the smallest
     |X| with n = 0, the smallest |X| with n != 0 and the largest |X| (inf: no such pair).
     Arguments as :func:`fill`."""
-    count = len(rows)
-    n_hi = np.zeros(count, np.int64)
-    on_lo = np.full(count, np.inf)
-    off_lo = np.full(count, np.inf)
-    x_hi = np.zeros(count)
-    for r in range(count):
+    n_hi, on_lo, off_lo, x_hi = 0, math.inf, math.inf, 0.0
+    for r in range(len(rows)):
         for j in range(len(xl)):
             x, n = _offset(rows[r], j, xd, sd, xl, sl, lam, image)
             ax = abs(x)
-            n_hi[r] = max(n_hi[r], n)
-            x_hi[r] = max(x_hi[r], ax)
+            if n > n_hi:
+                n_hi = n
+            if ax > x_hi:
+                x_hi = ax
             if n == 0:
-                on_lo[r] = min(on_lo[r], ax)
-            else:
-                off_lo[r] = min(off_lo[r], ax)
-    return n_hi.max(), on_lo.min(), off_lo.min(), x_hi.max()
+                if ax < on_lo:
+                    on_lo = ax
+            elif ax < off_lo:
+                off_lo = ax
+    return n_hi, on_lo, off_lo, x_hi
 
 
 def lattice_fill(f, which, place, coeff, add, out):

@@ -150,15 +150,17 @@ def lattice_fill(f, which, place, coeff, add, out):
     with ``add``, else set): the matrix of a grid whose S strips all have the same m boxes,
     from the lookups of each distinct strip pair ``which[r, s]``, U of them each (the
     distinct X; ``place[a, b]``: that of chordwise pair (a, b))."""
-    run(_lattice_rows, out.shape[0], f, which, place, coeff, bool(add), out, work=out.size)
+    # U here, not in the compiled loop: numba's array .max() costs its compile seconds.
+    distinct = len(f) // (int(which.max()) + 1)
+    run(_lattice_rows, out.shape[0], f, which, place, coeff, bool(add), distinct, out,
+        work=out.size)  # fmt: skip
 
 
 @numba.njit(cache=True, error_model="numpy", nogil=True)
-def _lattice_rows(first, last, f, which, place, coeff, add, out):
-    """Rows ``first .. last - 1`` of :func:`lattice_fill`."""
+def _lattice_rows(first, last, f, which, place, coeff, add, distinct, out):
+    """Rows ``first .. last - 1`` of :func:`lattice_fill` (``distinct``: its U)."""
     strips = which.shape[0]
     m = out.shape[0] // strips
-    distinct = len(f) // (which.max() + 1)
     for i in range(first, last):
         r, a = i // m, i % m
         for s in range(strips):

@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from houbolt_tables.aero.modes import Modes
-from houbolt_tables.aeroelastic.static import RIGID_BODY_LABELS, AeroReference
+from houbolt_tables.aeroelastic.static import COEFFICIENTS, RIGID_BODY_LABELS, AeroReference
 from houbolt_tables.aeroelastic.structure import StructuralModel
 from houbolt_tables.aeroelastic.trim import StabilityDerivatives, TrimResult, trim
 from houbolt_tables.interop.nastran.monitor import monitor_points
@@ -579,13 +579,10 @@ def _write_monitor(result: TrimResult, path: Path) -> None:
     lines = ["name,kind,component,class,rigid_or_elastic,cx,cy,cz,cmx,cmy,cmz"]
     for name, loads in result.monitor_loads.items():
         for which, values in (("rigid", loads.rigid), ("elastic", loads.elastic)):
-            cells = [f"{values[c]:.9e}" if c in values else "" for c in _MONITOR_COLUMNS]
+            cells = [f"{values[c]:.9e}" if c in values else "" for c in COEFFICIENTS]
             lines.append(f"{name},{loads.point.kind},{loads.point.component},GENERAL,{which},"
                          + ",".join(cells))  # fmt: skip
     path.write_text("\n".join(lines) + "\n")
-
-
-_MONITOR_COLUMNS = ("CX", "CY", "CZ", "CMX", "CMY", "CMZ")
 
 
 def _write_forces(model: NastranModel, result: TrimResult, path: Path) -> None:

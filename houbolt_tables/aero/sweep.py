@@ -394,7 +394,6 @@ class _Run:
 
     def __init__(self, rhs: RightHandSides) -> None:
         self._rhs = rhs
-        self._matrix: NDArray[np.complex128] = np.empty((0, 0), dtype=complex)
         self._origin: tuple[float, tuple | None, NDArray] | None = None
         self._side = 0
         self._lu: tuple | None = None
@@ -403,59 +402,66 @@ class _Run:
     def solve(self, k: float, matrix: NDArray[np.complex128]) -> NDArray[np.complex128]:
         """The solution at k, whose matrix ``matrix`` is (lost if a double LU solves it)."""
         rhs = self._rhs(k)
-        self._matrix = matrix
         if self._origin is None:
-            lu = self._factorize()
-            x, ok = self._iterate(lu, rhs, None)
+            lu = _single_lu(matrix)
+            x, ok = _iterate(matrix, lu, rhs, None)
             if not ok:  # too ill-conditioned for single precision: a double LU per k
-                lu, x = None, self._direct(rhs)
+                lu, x = None, _solve_in_place(matrix, rhs)
             self._origin = (k, lu, x)
             return x
         k0, lu0, x0 = self._origin
         if lu0 is None:
-            return self._direct(rhs)
+            return _solve_in_place(matrix, rhs)
         side = 1 if k > k0 else -1
         if side != self._side:
             self._side, self._lu, self._known = side, lu0, [(k0, x0)]
-        x, ok = self._iterate(self._lu, rhs, _extrapolate(self._known[-3:], k))
+        x, ok = _iterate(matrix, self._lu, rhs, _extrapolate(self._known[-3:], k))
         if not ok:
             # Too far from the reference: this k's own factorization, which then serves
             # the rest of this side; a double LU if even that does not converge.
-            self._lu = self._factorize()
-            x, ok = self._iterate(self._lu, rhs, x)
+            self._lu = _single_lu(matrix)
+            x, ok = _iterate(matrix, self._lu, rhs, x)
             if not ok:
-                x = self._direct(rhs)
+                x = _solve_in_place(matrix, rhs)
         self._known.append((k, x))
         return x
 
-    def _factorize(self) -> tuple:
-        from scipy.linalg import lu_factor
 
-        single = self._matrix.T.astype(np.complex64)  # Fortran order, as LAPACK wants
-        with blas_threads(len(single)):
-            return lu_factor(single, overwrite_a=True, check_finite=False)
+def _single_lu(matrix: NDArray[np.complex128], *, real: bool = False) -> tuple:
+    """The single-precision LU of ``matrix`` (its real part, ``real``) as LAPACK wants it:
+    of A^T, in Fortran order, which a C-ordered copy's transpose is."""
+    from scipy.linalg import lu_factor
 
-    def _iterate(
-        self, lu: tuple, rhs: NDArray, guess: NDArray | None
-    ) -> tuple[NDArray[np.complex128], bool]:
-        from scipy.linalg import lu_solve
+    single = matrix.real.astype(np.float32) if real else matrix.astype(np.complex64)
+    with blas_threads(len(single)):
+        return lu_factor(single.T, overwrite_a=True, check_finite=False)
 
-        matrix = self._matrix
 
-        def precondition(v: NDArray) -> NDArray:
-            return lu_solve(lu, v.astype(np.complex64), trans=1, check_finite=False)
+def _iterate(
+    matrix: NDArray[np.complex128], lu: tuple, rhs: NDArray, guess: NDArray | None
+) -> tuple[NDArray, bool]:
+    """Block GMRES on ``matrix X = rhs`` right-preconditioned by the single-precision
+    ``lu`` (:func:`_single_lu`); a real ``rhs`` iterates in real arithmetic, ``matrix``
+    then being real too (its passes' real parts)."""
+    from scipy.linalg import lu_solve
 
-        # On one BLAS thread but for the passes over a large matrix (:func:`threads`): the
-        # iteration's other calls are small, and each would wait for a second thread's
-        # core (measured on 2 busy cores, 1,600 boxes, 20 k: the iterations 1.9 s on one
-        # thread against 9.9 s on two; the triangular solves 4.0-5.2 ms on one, 7.2-12 ms
-        # on two, idle).
-        with one_blas_thread():
-            x, _, ok = block_gmres(_pass(matrix), precondition, rhs, guess, max_blocks=MAX_BLOCKS)
-        return x, ok
+    single = np.float32 if np.isrealobj(rhs) else np.complex64
+    product = _pass(matrix)
 
-    def _direct(self, rhs: NDArray) -> NDArray[np.complex128]:
-        return _solve_in_place(self._matrix, rhs)
+    def precondition(v: NDArray) -> NDArray:
+        return lu_solve(lu, v.astype(single), trans=1, check_finite=False)
+
+    def matvec(v: NDArray) -> NDArray:
+        return product(v).real if single is np.float32 else product(v)
+
+    # On one BLAS thread but for the passes over a large matrix (:func:`threads`): the
+    # iteration's other calls are small, and each would wait for a second thread's core
+    # (measured on 2 busy cores, 1,600 boxes, 20 k: the iterations 1.9 s on one thread
+    # against 9.9 s on two; the triangular solves 4.0-5.2 ms on one, 7.2-12 ms on two,
+    # idle).
+    with one_blas_thread():
+        x, _, ok = block_gmres(matvec, precondition, rhs, guess, max_blocks=MAX_BLOCKS)
+    return x, ok
 
 
 def _solve_in_place(matrix: NDArray[np.complex128], rhs: NDArray) -> NDArray[np.complex128]:
@@ -496,35 +502,29 @@ def _pass(matrix: NDArray) -> Callable[[NDArray], NDArray]:
 def _steady_iterate(matrix: NDArray[np.complex128], rhs: NDArray) -> NDArray[np.complex128]:
     """The k = 0 system on the Krylov path: where it is real, a single-precision real LU
     refined by block GMRES in double precision (half the time of the double LU, which is
-    a tenth of a 6,400-box sweep); else, or where that does not converge, as
+    a tenth of a 6,400-box sweep), the passes over the complex matrix itself (a real copy
+    costs more than they do); else, or where that does not converge, as
     :func:`_steady_solve`. (The segments' complex factorizations do not serve k = 0: from
     the middle of [0.03, 0.6] its iteration took over 24 blocks on the bench's wing.)"""
-    from scipy.linalg import lu_factor, lu_solve
-
-    if np.imag(matrix).any() or np.imag(rhs).any():
+    if not _real(matrix, rhs):
         return _solve_in_place(matrix, rhs)
-    # The factorization of A^T (Fortran order, as LAPACK wants, is the C-ordered A's);
-    # the passes over the complex matrix itself (a real copy costs more than they do).
-    single = matrix.real.astype(np.float32)
-    with blas_threads(len(single)):
-        lu = lu_factor(single.T, overwrite_a=True, check_finite=False)
-    product = _pass(matrix)
-
-    def precondition(v: NDArray) -> NDArray:
-        return lu_solve(lu, v.astype(np.float32), trans=1, check_finite=False)
-
-    with one_blas_thread():
-        x, _, ok = block_gmres(
-            lambda v: product(v).real, precondition, np.real(rhs), None, max_blocks=MAX_BLOCKS
-        )
-    return x.astype(complex) if ok else _steady_solve(matrix, rhs)
+    x, ok = _iterate(matrix, _single_lu(matrix, real=True), np.real(rhs), None)
+    return x.astype(complex) if ok else _real_solve(matrix, rhs)
 
 
 def _steady_solve(matrix: NDArray[np.complex128], rhs: NDArray) -> NDArray[np.complex128]:
     """The k = 0 system: real whenever its matrix and right-hand sides are."""
+    return _real_solve(matrix, rhs) if _real(matrix, rhs) else _solve_in_place(matrix, rhs)
+
+
+def _real(matrix: NDArray[np.complex128], rhs: NDArray) -> bool:
+    """Whether the system has no imaginary part (k = 0 with real modes)."""
+    return not (np.imag(matrix).any() or np.imag(rhs).any())
+
+
+def _real_solve(matrix: NDArray[np.complex128], rhs: NDArray) -> NDArray[np.complex128]:
+    """A real system by a real double LU of ``matrix``'s real part."""
     from scipy.linalg import lu_factor, lu_solve
 
-    if np.imag(matrix).any() or np.imag(rhs).any():
-        return _solve_in_place(matrix, rhs)
     lu = lu_factor(matrix.real.T, check_finite=False)
     return lu_solve(lu, np.real(rhs), trans=1, check_finite=False).astype(complex)
